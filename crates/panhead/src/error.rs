@@ -17,6 +17,9 @@ pub enum CliError {
     /// The wavelet stage rejected its input.
     #[error(transparent)]
     Wavelet(#[from] panhead_wavelet::WaveletError),
+    /// The model search failed or rejected its input.
+    #[error(transparent)]
+    Ml(#[from] panhead_ml::MlError),
     /// An input file's content is bad.
     #[error("{}{}: {message}", path.display(), if *line > 0 { format!(", line {line}") } else { String::new() })]
     Input {

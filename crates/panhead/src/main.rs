@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 
 mod dynamic;
 mod error;
+mod ml;
 mod pantograph;
 mod sawp;
 mod signal_io;
@@ -58,6 +59,11 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Automated model search: stagger regressors and the faulty steady-arm classifier.
+    Ml {
+        #[command(subcommand)]
+        what: ml::MlCommand,
+    },
     /// The flexible-strip pantograph: strip mass, inertia and natural frequencies.
     Pantograph {
         /// Pantograph configuration (TOML); defaults to the paper's model.
@@ -98,6 +104,7 @@ fn main() -> ExitCode {
             what: Validation::En50318 { json },
         } => dynamic::run_en50318(json),
         Command::Bench { json } => dynamic::run_bench(json),
+        Command::Ml { what } => ml::run(what),
         Command::Pantograph { config, json } => pantograph::run(config.as_deref(), json),
         Command::Sawp {
             input,

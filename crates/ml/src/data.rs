@@ -1,0 +1,306 @@
+//! Tabular data: a row-major feature matrix with named columns and a target.
+
+use crate::error::{MlError, Result};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// What is predicted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Task {
+    /// A real-valued target; models are ranked by RMSE.
+    Regression,
+    /// A 0/1 target (1 = positive, e.g. a faulty steady arm); models give the probability of
+    /// class 1 and are ranked by AUC-PR.
+    Classification,
+}
+
+impl std::str::FromStr for Task {
+    type Err = MlError;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "regression" => Ok(Task::Regression),
+            "classification" => Ok(Task::Classification),
+            other => Err(MlError::InvalidParameter {
+                field: "task".into(),
+                value: other.into(),
+                allowed: "`regression` or `classification`".into(),
+            }),
+        }
+    }
+}
+
+/// A feature matrix: `rows × names.len()` finite values, row-major.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Features {
+    /// Column names, in order.
+    pub names: Vec<String>,
+    /// Values, row-major: row `i` is `values[i * cols .. (i + 1) * cols]`.
+    pub values: Vec<f64>,
+}
+
+impl Features {
+    /// Builds a matrix, checking its shape and that every value is finite.
+    pub fn new(names: Vec<String>, values: Vec<f64>) -> Result<Self> {
+        if names.is_empty() {
+            return Err(MlError::InvalidParameter {
+                field: "names".into(),
+                value: "[]".into(),
+                allowed: "at least one feature".into(),
+            });
+        }
+        if values.len() % names.len() != 0 {
+            return Err(MlError::InvalidParameter {
+                field: "values".into(),
+                value: format!("{} values", values.len()),
+                allowed: format!("a multiple of the {} features", names.len()),
+            });
+        }
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err(MlError::NonNumeric {
+                line: i / names.len() + 2,
+                column: names[i % names.len()].clone(),
+                value: values[i].to_string(),
+            });
+        }
+        Ok(Features { names, values })
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.values.len() / self.cols()
+    }
+
+    /// Number of columns.
+    pub fn cols(&self) -> usize {
+        self.names.len()
+    }
+
+    /// Row `i`.
+    pub fn row(&self, i: usize) -> &[f64] {
+        let c = self.cols();
+        &self.values[i * c..(i + 1) * c]
+    }
+
+    /// The rows at `index`, in that order.
+    pub fn select(&self, index: &[usize]) -> Features {
+        let mut values = Vec::with_capacity(index.len() * self.cols());
+        for &i in index {
+            values.extend_from_slice(self.row(i));
+        }
+        Features {
+            names: self.names.clone(),
+            values,
+        }
+    }
+
+    /// Reads every column of a CSV file except `skip` (a target column, if present) as
+    /// features, in file order.
+    pub fn from_csv(path: &Path, skip: Option<&str>) -> Result<Self> {
+        let table = Table::read(path)?;
+        let keep: Vec<usize> = (0..table.header.len())
+            .filter(|&j| Some(table.header[j].as_str()) != skip)
+            .collect();
+        table.features(&keep)
+    }
+}
+
+/// A feature matrix with its target.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dataset {
+    /// The features.
+    pub x: Features,
+    /// The target, one per row (0.0 / 1.0 for classification).
+    pub y: Vec<f64>,
+    /// Name of the target column.
+    pub target: String,
+    /// The task.
+    pub task: Task,
+}
+
+impl Dataset {
+    /// Builds a dataset, checking lengths and, for classification, that `y` holds 0/1 and
+    /// both classes.
+    pub fn new(x: Features, y: Vec<f64>, target: &str, task: Task) -> Result<Self> {
+        if y.len() != x.rows() {
+            return Err(MlError::InvalidParameter {
+                field: "y".into(),
+                value: format!("{} values", y.len()),
+                allowed: format!("one per row ({} rows)", x.rows()),
+            });
+        }
+        for (i, &v) in y.iter().enumerate() {
+            let ok = match task {
+                Task::Regression => v.is_finite(),
+                Task::Classification => v == 0.0 || v == 1.0,
+            };
+            if !ok {
+                return Err(match task {
+                    Task::Regression => MlError::NonNumeric {
+                        line: i + 2,
+                        column: target.into(),
+                        value: v.to_string(),
+                    },
+                    Task::Classification => MlError::BadLabel {
+                        line: i + 2,
+                        column: target.into(),
+                        value: v.to_string(),
+                    },
+                });
+            }
+        }
+        if task == Task::Classification {
+            let positives = y.iter().filter(|&&v| v == 1.0).count();
+            if positives == 0 || positives == y.len() {
+                return Err(MlError::SingleClass {
+                    class: u8::from(positives > 0),
+                });
+            }
+        }
+        Ok(Dataset {
+            x,
+            y,
+            target: target.into(),
+            task,
+        })
+    }
+
+    /// Reads a CSV file with a header; `target` names the target column, every other column
+    /// is a feature. Classification targets are `0`/`1` or `healthy`/`faulty`
+    /// (case-insensitive; `faulty` is class 1).
+    pub fn from_csv(path: &Path, target: &str, task: Task) -> Result<Self> {
+        let table = Table::read(path)?;
+        let t = table
+            .header
+            .iter()
+            .position(|h| h == target)
+            .ok_or_else(|| MlError::MissingTarget {
+                target: target.into(),
+                columns: table.header.join(","),
+            })?;
+        let keep: Vec<usize> = (0..table.header.len()).filter(|&j| j != t).collect();
+        let x = table.features(&keep)?;
+        let mut y = Vec::with_capacity(table.rows.len());
+        for (r, row) in table.rows.iter().enumerate() {
+            let cell = row[t].trim();
+            let v = match task {
+                Task::Regression => parse_number(cell),
+                Task::Classification => parse_label(cell),
+            };
+            y.push(v.ok_or_else(|| {
+                let (line, column, value) = (r + 2, target.to_string(), cell.to_string());
+                match task {
+                    Task::Regression => MlError::NonNumeric {
+                        line,
+                        column,
+                        value,
+                    },
+                    Task::Classification => MlError::BadLabel {
+                        line,
+                        column,
+                        value,
+                    },
+                }
+            })?);
+        }
+        Dataset::new(x, y, target, task)
+    }
+
+    /// The rows at `index`, in that order.
+    pub fn select(&self, index: &[usize]) -> Dataset {
+        Dataset {
+            x: self.x.select(index),
+            y: index.iter().map(|&i| self.y[i]).collect(),
+            target: self.target.clone(),
+            task: self.task,
+        }
+    }
+}
+
+fn parse_number(cell: &str) -> Option<f64> {
+    cell.parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+fn parse_label(cell: &str) -> Option<f64> {
+    match cell.to_ascii_lowercase().as_str() {
+        "0" | "0.0" | "healthy" => Some(0.0),
+        "1" | "1.0" | "faulty" => Some(1.0),
+        _ => None,
+    }
+}
+
+/// A CSV file as text cells.
+struct Table {
+    source: String,
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    fn read(path: &Path) -> Result<Self> {
+        let source = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| MlError::Io {
+            path: source.clone(),
+            source: e,
+        })?;
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .trim(csv::Trim::All)
+            .from_reader(text.as_bytes());
+        let csv_err = |e: csv::Error| MlError::Csv {
+            source_name: source.clone(),
+            message: e.to_string(),
+        };
+        let header: Vec<String> = reader
+            .headers()
+            .map_err(csv_err)?
+            .iter()
+            .map(str::to_string)
+            .collect();
+        let mut rows = Vec::new();
+        for record in reader.records() {
+            rows.push(
+                record
+                    .map_err(csv_err)?
+                    .iter()
+                    .map(str::to_string)
+                    .collect(),
+            );
+        }
+        if header.is_empty() || rows.is_empty() {
+            return Err(MlError::Csv {
+                source_name: source,
+                message: "needs a header line and at least one row".into(),
+            });
+        }
+        Ok(Table {
+            source,
+            header,
+            rows,
+        })
+    }
+
+    fn features(&self, keep: &[usize]) -> Result<Features> {
+        if keep.is_empty() {
+            return Err(MlError::Csv {
+                source_name: self.source.clone(),
+                message: "has no feature columns".into(),
+            });
+        }
+        let mut values = Vec::with_capacity(self.rows.len() * keep.len());
+        for (r, row) in self.rows.iter().enumerate() {
+            for &j in keep {
+                let cell = row[j].as_str();
+                values.push(parse_number(cell).ok_or_else(|| MlError::NonNumeric {
+                    line: r + 2,
+                    column: self.header[j].clone(),
+                    value: cell.to_string(),
+                })?);
+            }
+        }
+        Features::new(
+            keep.iter().map(|&j| self.header[j].clone()).collect(),
+            values,
+        )
+    }
+}

@@ -1,0 +1,123 @@
+//! A trained model as saved to a file, and prediction on new rows.
+
+use crate::data::{Dataset, Features, Task};
+use crate::error::{MlError, Result};
+use crate::models::Fitted;
+use crate::stack::MetaLearner;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The file format tag; a file with another tag is refused.
+pub const FORMAT: &str = "panhead-ml/1";
+
+/// What predicts: one model, or a stacked ensemble.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Predictor {
+    /// A single base model.
+    Single(Fitted),
+    /// Base models combined by a metalearner.
+    Stacked {
+        /// The base models, in the metalearner's column order.
+        bases: Vec<Fitted>,
+        /// The metalearner.
+        meta: MetaLearner,
+    },
+}
+
+/// A model refitted on all rows, with what prediction needs to check its input.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainedModel {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// The task.
+    pub task: Task,
+    /// Target column of the training data.
+    pub target: String,
+    /// Feature names, in the order the model reads them.
+    pub features: Vec<String>,
+    /// The leader's name on the leaderboard.
+    pub leader: String,
+    /// Classification: probability threshold for label 1 (the CV F1 threshold).
+    pub threshold: Option<f64>,
+    /// The model.
+    pub predictor: Predictor,
+}
+
+impl TrainedModel {
+    pub(crate) fn new(
+        data: &Dataset,
+        leader: &str,
+        threshold: Option<f64>,
+        predictor: Predictor,
+    ) -> Self {
+        TrainedModel {
+            format: FORMAT.into(),
+            task: data.task,
+            target: data.target.clone(),
+            features: data.x.names.clone(),
+            leader: leader.into(),
+            threshold,
+            predictor,
+        }
+    }
+
+    /// One prediction per row: the target (regression) or the probability of class 1
+    /// (classification). The columns must be the model's features, in the same order.
+    pub fn predict(&self, x: &Features) -> Result<Vec<f64>> {
+        if x.names != self.features {
+            return Err(MlError::FeatureMismatch {
+                expected: self.features.join(","),
+                found: x.names.join(","),
+            });
+        }
+        let cols = x.cols();
+        match &self.predictor {
+            Predictor::Single(m) => m.predict(&x.values, cols),
+            Predictor::Stacked { bases, meta } => {
+                let per_model = bases
+                    .iter()
+                    .map(|b| b.predict(&x.values, cols))
+                    .collect::<Result<Vec<_>>>()?;
+                let rows = x.rows();
+                let level_one: Vec<f64> = (0..rows)
+                    .flat_map(|i| per_model.iter().map(move |p| p[i]))
+                    .collect();
+                Ok(meta.predict(&level_one))
+            }
+        }
+    }
+
+    /// Writes the model as JSON.
+    pub fn save(&self, path: &Path) -> Result<()> {
+        let text = serde_json::to_string(self).map_err(|e| MlError::ModelFile {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        std::fs::write(path, text).map_err(|e| MlError::Io {
+            path: path.display().to_string(),
+            source: e,
+        })
+    }
+
+    /// Reads a model written by [`TrainedModel::save`].
+    pub fn load(path: &Path) -> Result<Self> {
+        let name = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| MlError::Io {
+            path: name.clone(),
+            source: e,
+        })?;
+        let model: TrainedModel = serde_json::from_str(&text).map_err(|e| MlError::ModelFile {
+            path: name.clone(),
+            message: e.to_string(),
+        })?;
+        if model.format != FORMAT {
+            return Err(MlError::ModelFile {
+                path: name,
+                message: format!("format `{}`, expected `{FORMAT}`", model.format),
+            });
+        }
+        Ok(model)
+    }
+}

@@ -1,0 +1,139 @@
+//! Every model family: it learns, it round-trips through serde, and its parameters are
+//! checked.
+
+mod common;
+
+use panhead_ml::models::{Fitted, GbmParams, ModelSpec, TreeParams};
+use panhead_ml::{rmse, BinaryCurve, MlError, Task};
+
+fn families(task: Task) -> Vec<ModelSpec> {
+    let trees = TreeParams {
+        trees: 30,
+        feature_fraction: 0.5,
+        min_samples_leaf: 2,
+        max_depth: 16,
+    };
+    vec![
+        ModelSpec::Glm {
+            alpha: 1e-3,
+            l1_ratio: if task == Task::Regression { 0.5 } else { 0.0 },
+        },
+        ModelSpec::RandomForest(trees),
+        ModelSpec::ExtraTrees(trees),
+        ModelSpec::Gbm(GbmParams {
+            rounds: 100,
+            learning_rate: 0.1,
+            max_depth: 3,
+            subsample: 0.8,
+            colsample: 1.0,
+            l2: 1.0,
+            min_leaf_weight: 1.0,
+        }),
+        ModelSpec::Knn {
+            k: 10,
+            distance_weighted: false,
+        },
+    ]
+}
+
+#[test]
+fn regressors_beat_the_mean_and_round_trip() {
+    let train = common::friedman(400, 3, 0.5, 1);
+    let test = common::friedman(200, 3, 0.5, 2);
+    let cols = train.x.cols();
+    let mean = train.y.iter().sum::<f64>() / train.y.len() as f64;
+    let base = rmse(&test.y, &vec![mean; test.y.len()]);
+    for spec in families(Task::Regression) {
+        let fit = spec
+            .fit(Task::Regression, &train.x.values, cols, &train.y, 5)
+            .unwrap();
+        let p = fit.predict(&test.x.values, cols).unwrap();
+        let e = rmse(&test.y, &p);
+        // Friedman #1 has sd ≈ 5; the linear model explains most of it, the others more.
+        assert!(
+            e < 0.6 * base,
+            "{}: RMSE {e} vs mean-only {base}",
+            spec.family()
+        );
+        let back: Fitted = serde_json::from_str(&serde_json::to_string(&fit).unwrap()).unwrap();
+        assert_eq!(
+            back.predict(&test.x.values, cols).unwrap(),
+            p,
+            "{}",
+            spec.family()
+        );
+    }
+}
+
+#[test]
+fn classifiers_give_probabilities_of_class_one() {
+    let train = common::blobs(1500, 0.15, 3);
+    let test = common::blobs(800, 0.15, 4);
+    let cols = train.x.cols();
+    for spec in families(Task::Classification) {
+        let fit = spec
+            .fit(Task::Classification, &train.x.values, cols, &train.y, 5)
+            .unwrap();
+        let p = fit.predict(&test.x.values, cols).unwrap();
+        assert!(
+            p.iter().all(|v| (0.0..=1.0).contains(v)),
+            "{}",
+            spec.family()
+        );
+        // Class 1 is the shifted blob: a probability of class 0 would give AUC < 0.5. The
+        // Bayes AUC is Φ(1.5) = 0.933 (mean shift 1.5 in two unit-variance features).
+        let auc = BinaryCurve::new(&test.y, &p).roc_auc();
+        assert!(auc > 0.85 && auc < 0.945, "{}: AUC {auc}", spec.family());
+        let mean_p = p.iter().sum::<f64>() / p.len() as f64;
+        assert!(
+            (mean_p - 0.15).abs() < 0.05,
+            "{}: mean p {mean_p}",
+            spec.family()
+        );
+    }
+}
+
+#[test]
+fn fits_are_seeded() {
+    let d = common::friedman(200, 2, 0.5, 9);
+    let cols = d.x.cols();
+    for spec in families(Task::Regression) {
+        let a = spec
+            .fit(Task::Regression, &d.x.values, cols, &d.y, 3)
+            .unwrap();
+        let b = spec
+            .fit(Task::Regression, &d.x.values, cols, &d.y, 3)
+            .unwrap();
+        assert_eq!(
+            a.predict(&d.x.values, cols).unwrap(),
+            b.predict(&d.x.values, cols).unwrap()
+        );
+    }
+}
+
+#[test]
+fn bad_parameters_are_named() {
+    let bad = [
+        ModelSpec::Knn {
+            k: 0,
+            distance_weighted: false,
+        },
+        ModelSpec::RandomForest(TreeParams {
+            trees: 10,
+            feature_fraction: 1.5,
+            min_samples_leaf: 1,
+            max_depth: 8,
+        }),
+        ModelSpec::Glm {
+            alpha: 0.1,
+            l1_ratio: 0.5,
+        },
+    ];
+    let fields = ["knn.k", "feature_fraction", "glm.l1_ratio"];
+    for (spec, field) in bad.iter().zip(fields) {
+        match spec.check(Task::Classification) {
+            Err(MlError::InvalidParameter { field: f, .. }) => assert_eq!(f, field),
+            other => panic!("{spec:?}: {other:?}"),
+        }
+    }
+}

@@ -1,0 +1,239 @@
+//! `panhead ml cv | train | predict`.
+
+use crate::error::CliError;
+use clap::{Args, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use panhead_ml::{
+    AutoMlParams, CvReport, Dataset, Features, FoldAssignment, Progress, Task, TrainedModel,
+};
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The `ml` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum MlCommand {
+    /// Cross-validate every candidate and print the leaderboard and the leader's CV metrics.
+    Cv(SearchArgs),
+    /// Cross-validate, refit the leader on all rows and save it.
+    Train {
+        #[command(flatten)]
+        search: SearchArgs,
+        /// File to save the trained model to (JSON).
+        #[arg(long)]
+        save: PathBuf,
+    },
+    /// Predict with a saved model; writes one row per input row.
+    Predict {
+        /// A model saved by `panhead ml train`.
+        #[arg(long)]
+        model: PathBuf,
+        /// CSV with the model's feature columns, in order (a target column is ignored).
+        #[arg(long)]
+        data: PathBuf,
+        /// Output CSV: `prediction` (regression) or `probability,label` (classification).
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+/// Settings shared by `cv` and `train`.
+#[derive(Debug, Args)]
+pub struct SearchArgs {
+    /// Training table (CSV with a header).
+    #[arg(long)]
+    data: PathBuf,
+    /// Target column.
+    #[arg(long)]
+    target: String,
+    /// `regression` or `classification` (target 0/1 or healthy/faulty).
+    #[arg(long)]
+    task: Task,
+    /// Number of folds.
+    #[arg(long, default_value_t = 10)]
+    folds: usize,
+    /// Seed of every random draw.
+    #[arg(long, default_value_t = 42)]
+    seed: u64,
+    /// Number of base models (presets first, then random search).
+    #[arg(long, default_value_t = 20)]
+    max_models: usize,
+    /// `modulo`, `random` or `stratified`; default modulo (regression), stratified
+    /// (classification).
+    #[arg(long)]
+    fold_assignment: Option<FoldAssignment>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs an `ml` subcommand.
+pub fn run(cmd: MlCommand) -> Result<bool, CliError> {
+    match cmd {
+        MlCommand::Cv(args) => {
+            let (data, params) = load(&args)?;
+            let report = with_progress(|p| panhead_ml::cross_validate(&data, &params, p))?;
+            print_report(&report, args.json)?;
+        }
+        MlCommand::Train { search, save } => {
+            let (data, params) = load(&search)?;
+            let (report, model) = with_progress(|p| panhead_ml::train(&data, &params, p))?;
+            model.save(&save)?;
+            print_report(&report, search.json)?;
+            if !search.json {
+                println!("saved {} to {}", model.leader, save.display());
+            }
+        }
+        MlCommand::Predict { model, data, out } => predict(&model, &data, &out)?,
+    }
+    Ok(true)
+}
+
+fn load(args: &SearchArgs) -> Result<(Dataset, AutoMlParams), CliError> {
+    let data = Dataset::from_csv(&args.data, &args.target, args.task)?;
+    let params = AutoMlParams {
+        folds: args.folds,
+        fold_assignment: args.fold_assignment,
+        seed: args.seed,
+        max_models: args.max_models,
+        ..AutoMlParams::default()
+    };
+    Ok((data, params))
+}
+
+/// Runs `f` with a progress bar on stderr (hidden when stderr is not a terminal).
+fn with_progress<T>(
+    f: impl FnOnce(&(dyn Fn(Progress<'_>) + Sync)) -> panhead_ml::Result<T>,
+) -> Result<T, CliError> {
+    let bar = Mutex::new(None::<ProgressBar>);
+    let report = |p: Progress<'_>| {
+        let mut guard = bar.lock().unwrap_or_else(|e| e.into_inner());
+        let b = guard.get_or_insert_with(|| {
+            let b = ProgressBar::new(p.total as u64);
+            b.set_style(
+                ProgressStyle::with_template("{elapsed:>4} [{bar:30}] {pos}/{len} fits  {msg}")
+                    .expect("valid template")
+                    .progress_chars("=> "),
+            );
+            b
+        });
+        b.set_position(p.done as u64);
+        b.set_message(p.model.to_string());
+    };
+    let out = f(&report);
+    if let Some(b) = bar.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        b.finish_and_clear();
+    }
+    Ok(out?)
+}
+
+fn print_report(r: &CvReport, as_json: bool) -> Result<(), CliError> {
+    if as_json {
+        let board: Vec<Value> = r
+            .leaderboard
+            .iter()
+            .map(|e| json!({"model": e.model, "metric": e.metric, "seconds": e.seconds}))
+            .collect();
+        let mut obj = json!({
+            "task": r.task,
+            "metric": r.metric,
+            "folds": r.folds,
+            "fold_assignment": r.fold_assignment,
+            "seed": r.seed,
+            "rows": r.rows,
+            "leader": r.leader,
+            "leaderboard": board,
+            "failed": r.failed,
+        });
+        if let Some(m) = &r.regression {
+            obj["rmse"] = json!(m.rmse);
+            obj["rmse_ci95"] = json!(m.rmse_ci95);
+        }
+        if let Some(m) = &r.classification {
+            obj["aucpr"] = json!(m.aucpr);
+            obj["average_precision"] = json!(m.average_precision);
+            obj["auc"] = json!(m.auc);
+            obj["f1"] = json!(m.f1.score);
+            obj["f2"] = json!(m.f2.score);
+            obj["f1_threshold"] = json!(m.f1.threshold);
+            obj["f2_threshold"] = json!(m.f2.threshold);
+            obj["confusion_f1"] = json!(m.f1.confusion);
+            obj["confusion_f2"] = json!(m.f2.confusion);
+        }
+        println!("{}", serde_json::to_string_pretty(&obj)?);
+        return Ok(());
+    }
+    println!(
+        "{} rows, {} folds ({:?}), seed {}; ranked by CV {}",
+        r.rows, r.folds, r.fold_assignment, r.seed, r.metric
+    );
+    println!(
+        "{:<28} {:>10} {:>9}  settings",
+        "model", r.metric, "seconds"
+    );
+    for e in &r.leaderboard {
+        let settings = match (&e.params, &e.weights) {
+            (Some(p), _) => serde_json::to_string(p)?,
+            (None, Some(w)) => w
+                .iter()
+                .filter(|(_, v)| *v > 0.0)
+                .map(|(m, v)| format!("{m}:{v:.3}"))
+                .collect::<Vec<_>>()
+                .join(" "),
+            (None, None) => String::new(),
+        };
+        println!(
+            "{:<28} {:>10.5} {:>9.2}  {settings}",
+            e.model, e.metric, e.seconds
+        );
+    }
+    for (m, why) in &r.failed {
+        println!("failed: {m}: {why}");
+    }
+    println!("leader: {}", r.leader);
+    if let Some(m) = &r.regression {
+        println!(
+            "CV RMSE {:.5}, CI95 [{:.5}, {:.5}]",
+            m.rmse, m.rmse_ci95[0], m.rmse_ci95[1]
+        );
+    }
+    if let Some(m) = &r.classification {
+        println!(
+            "CV AUC-PR {:.5}, average precision {:.5}, ROC AUC {:.5}",
+            m.aucpr, m.average_precision, m.auc
+        );
+        for (name, t) in [("F1", &m.f1), ("F2", &m.f2)] {
+            let c = t.confusion;
+            println!(
+                "max {name} {:.4} at threshold {:.4}: TN {} FP {} FN {} TP {}",
+                t.score, t.threshold, c.tn, c.fp, c.fn_, c.tp
+            );
+        }
+    }
+    Ok(())
+}
+
+fn predict(model: &Path, data: &Path, out: &Path) -> Result<(), CliError> {
+    let model = TrainedModel::load(model)?;
+    let x = Features::from_csv(data, Some(&model.target))?;
+    let p = model.predict(&x)?;
+    let mut text = String::new();
+    match (model.task, model.threshold) {
+        (Task::Classification, Some(t)) => {
+            text.push_str("probability,label\n");
+            for v in &p {
+                text.push_str(&format!("{v},{}\n", u8::from(*v >= t)));
+            }
+        }
+        _ => {
+            text.push_str("prediction\n");
+            for v in &p {
+                text.push_str(&format!("{v}\n"));
+            }
+        }
+    }
+    std::fs::write(out, text).map_err(|source| CliError::Io {
+        path: out.to_path_buf(),
+        source,
+    })
+}

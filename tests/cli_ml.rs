@@ -1,0 +1,227 @@
+//! End-to-end checks of `panhead ml cv | train | predict` and their `--json` contract.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("panhead-ml-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn panhead(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_panhead"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// y = 2 a − b + small wiggle; `label` = 1 (faulty) when a + b is large.
+fn table(path: &Path, rows: usize) {
+    let mut s = String::from("a,b,c,y,label\n");
+    for i in 0..rows {
+        let a = (i % 13) as f64 / 13.0;
+        let b = (i % 7) as f64 / 7.0;
+        let c = ((i * 31) % 17) as f64 / 17.0;
+        let y = 2.0 * a - b + 0.05 * (7.0 * c).sin();
+        let label = if a + b > 1.3 { "faulty" } else { "healthy" };
+        s += &format!("{a},{b},{c},{y},{label}\n");
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+fn quick(args: &[&str]) -> Vec<String> {
+    let mut v: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+    v.extend(["--folds", "3", "--max-models", "5", "--json"].map(String::from));
+    v
+}
+
+fn json_of(out: &Output) -> Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn cv_json_has_the_contract_keys() {
+    let d = dir("cv");
+    let data = d.join("t.csv");
+    table(&data, 150);
+    // The regression table must not see the label column: drop it by writing a copy.
+    let text = std::fs::read_to_string(&data).unwrap();
+    let reg: String = text
+        .lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string() + "\n")
+        .collect();
+    let reg_path = d.join("reg.csv");
+    std::fs::write(&reg_path, reg).unwrap();
+
+    let args = quick(&[
+        "ml",
+        "cv",
+        "--data",
+        reg_path.to_str().unwrap(),
+        "--target",
+        "y",
+        "--task",
+        "regression",
+    ]);
+    let v = json_of(&panhead(
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+    ));
+    for key in ["leader", "leaderboard", "rmse", "rmse_ci95"] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    let board = v["leaderboard"].as_array().unwrap();
+    assert_eq!(board[0]["model"], v["leader"]);
+    for e in board {
+        assert!(e["model"].is_string() && e["metric"].is_number() && e["seconds"].is_number());
+    }
+    let ci = v["rmse_ci95"].as_array().unwrap();
+    assert!(ci[0].as_f64().unwrap() <= v["rmse"].as_f64().unwrap());
+
+    let keep: String = text
+        .lines()
+        .map(|l| {
+            let cols: Vec<&str> = l.split(',').collect();
+            format!("{},{},{},{}\n", cols[0], cols[1], cols[2], cols[4])
+        })
+        .collect();
+    let cls_path = d.join("cls.csv");
+    std::fs::write(&cls_path, keep).unwrap();
+    let args = quick(&[
+        "ml",
+        "cv",
+        "--data",
+        cls_path.to_str().unwrap(),
+        "--target",
+        "label",
+        "--task",
+        "classification",
+    ]);
+    let v = json_of(&panhead(
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+    ));
+    for key in [
+        "leader",
+        "leaderboard",
+        "aucpr",
+        "average_precision",
+        "auc",
+        "f1_threshold",
+        "f2_threshold",
+        "confusion_f1",
+        "confusion_f2",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    let c = &v["confusion_f1"];
+    let total: u64 = ["tn", "fp", "fn", "tp"]
+        .iter()
+        .map(|k| c[k].as_u64().unwrap())
+        .sum();
+    assert_eq!(total, 150);
+}
+
+#[test]
+fn train_then_predict_round_trips() {
+    let d = dir("train");
+    let data = d.join("t.csv");
+    table(&data, 120);
+    let text = std::fs::read_to_string(&data).unwrap();
+    let reg: String = text
+        .lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string() + "\n")
+        .collect();
+    let reg_path = d.join("reg.csv");
+    std::fs::write(&reg_path, &reg).unwrap();
+    let model = d.join("model.json");
+    let mut args = quick(&[
+        "ml",
+        "train",
+        "--data",
+        reg_path.to_str().unwrap(),
+        "--target",
+        "y",
+        "--task",
+        "regression",
+    ]);
+    args.extend(["--save".into(), model.to_str().unwrap().into()]);
+    json_of(&panhead(
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+    ));
+
+    let out = d.join("pred.csv");
+    let o = panhead(&[
+        "ml",
+        "predict",
+        "--model",
+        model.to_str().unwrap(),
+        "--data",
+        reg_path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let pred = std::fs::read_to_string(&out).unwrap();
+    let lines: Vec<&str> = pred.lines().collect();
+    assert_eq!(lines[0], "prediction");
+    assert_eq!(lines.len(), 121);
+    // In-sample predictions of a smooth target are close.
+    let truth: Vec<f64> = reg
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit_once(',').unwrap().1.parse().unwrap())
+        .collect();
+    let err = lines[1..]
+        .iter()
+        .zip(&truth)
+        .map(|(p, t)| (p.parse::<f64>().unwrap() - t).powi(2))
+        .sum::<f64>()
+        / truth.len() as f64;
+    assert!(err.sqrt() < 0.2, "in-sample rmse {}", err.sqrt());
+
+    // Data with other columns is refused with the two lists.
+    let wrong = d.join("wrong.csv");
+    std::fs::write(&wrong, "a,c,b\n1,2,3\n").unwrap();
+    let o = panhead(&[
+        "ml",
+        "predict",
+        "--model",
+        model.to_str().unwrap(),
+        "--data",
+        wrong.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let msg = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        msg.contains("feature mismatch") && msg.contains("[a,b,c]"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn missing_target_is_a_clear_error() {
+    let d = dir("bad");
+    let data = d.join("t.csv");
+    table(&data, 30);
+    let o = panhead(&[
+        "ml",
+        "cv",
+        "--data",
+        data.to_str().unwrap(),
+        "--target",
+        "nope",
+        "--task",
+        "regression",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let msg = String::from_utf8_lossy(&o.stderr);
+    assert!(msg.contains("target column `nope`"), "{msg}");
+}
