@@ -31,6 +31,37 @@ fn table(path: &Path, rows: usize) {
     std::fs::write(path, s).unwrap();
 }
 
+/// Writes the table without the column `drop` (3 = y, 4 = label) and returns its path.
+fn table_without(d: &Path, rows: usize, drop: usize) -> PathBuf {
+    let full = d.join("full.csv");
+    table(&full, rows);
+    let text: String = std::fs::read_to_string(&full)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let mut cols: Vec<&str> = l.split(',').collect();
+            cols.remove(drop);
+            cols.join(",") + "\n"
+        })
+        .collect();
+    let path = d.join(format!("without{drop}.csv"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn predict(model: &Path, data: &Path, out: &Path) -> Output {
+    panhead(&[
+        "ml",
+        "predict",
+        "--model",
+        model.to_str().unwrap(),
+        "--data",
+        data.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
 fn quick(args: &[&str]) -> Vec<String> {
     let mut v: Vec<String> = args.iter().map(|s| s.to_string()).collect();
     v.extend(["--folds", "3", "--max-models", "5", "--json"].map(String::from));
@@ -46,33 +77,27 @@ fn json_of(out: &Output) -> Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
+fn run_json(args: &[&str]) -> Value {
+    let args = quick(args);
+    json_of(&panhead(
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+    ))
+}
+
 #[test]
 fn cv_json_has_the_contract_keys() {
     let d = dir("cv");
-    let data = d.join("t.csv");
-    table(&data, 150);
-    // The regression table must not see the label column: drop it by writing a copy.
-    let text = std::fs::read_to_string(&data).unwrap();
-    let reg: String = text
-        .lines()
-        .map(|l| l.rsplit_once(',').unwrap().0.to_string() + "\n")
-        .collect();
-    let reg_path = d.join("reg.csv");
-    std::fs::write(&reg_path, reg).unwrap();
-
-    let args = quick(&[
+    let reg = table_without(&d, 150, 4);
+    let v = run_json(&[
         "ml",
         "cv",
         "--data",
-        reg_path.to_str().unwrap(),
+        reg.to_str().unwrap(),
         "--target",
         "y",
         "--task",
         "regression",
     ]);
-    let v = json_of(&panhead(
-        &args.iter().map(String::as_str).collect::<Vec<_>>(),
-    ));
     for key in ["leader", "leaderboard", "rmse", "rmse_ci95"] {
         assert!(v.get(key).is_some(), "missing {key}: {v}");
     }
@@ -84,28 +109,17 @@ fn cv_json_has_the_contract_keys() {
     let ci = v["rmse_ci95"].as_array().unwrap();
     assert!(ci[0].as_f64().unwrap() <= v["rmse"].as_f64().unwrap());
 
-    let keep: String = text
-        .lines()
-        .map(|l| {
-            let cols: Vec<&str> = l.split(',').collect();
-            format!("{},{},{},{}\n", cols[0], cols[1], cols[2], cols[4])
-        })
-        .collect();
-    let cls_path = d.join("cls.csv");
-    std::fs::write(&cls_path, keep).unwrap();
-    let args = quick(&[
+    let cls = table_without(&d, 150, 3);
+    let v = run_json(&[
         "ml",
         "cv",
         "--data",
-        cls_path.to_str().unwrap(),
+        cls.to_str().unwrap(),
         "--target",
         "label",
         "--task",
         "classification",
     ]);
-    let v = json_of(&panhead(
-        &args.iter().map(String::as_str).collect::<Vec<_>>(),
-    ));
     for key in [
         "leader",
         "leaderboard",
@@ -130,49 +144,30 @@ fn cv_json_has_the_contract_keys() {
 #[test]
 fn train_then_predict_round_trips() {
     let d = dir("train");
-    let data = d.join("t.csv");
-    table(&data, 120);
-    let text = std::fs::read_to_string(&data).unwrap();
-    let reg: String = text
-        .lines()
-        .map(|l| l.rsplit_once(',').unwrap().0.to_string() + "\n")
-        .collect();
-    let reg_path = d.join("reg.csv");
-    std::fs::write(&reg_path, &reg).unwrap();
+    let reg = table_without(&d, 120, 4);
     let model = d.join("model.json");
-    let mut args = quick(&[
+    run_json(&[
         "ml",
         "train",
         "--data",
-        reg_path.to_str().unwrap(),
+        reg.to_str().unwrap(),
         "--target",
         "y",
         "--task",
         "regression",
-    ]);
-    args.extend(["--save".into(), model.to_str().unwrap().into()]);
-    json_of(&panhead(
-        &args.iter().map(String::as_str).collect::<Vec<_>>(),
-    ));
-
-    let out = d.join("pred.csv");
-    let o = panhead(&[
-        "ml",
-        "predict",
-        "--model",
+        "--save",
         model.to_str().unwrap(),
-        "--data",
-        reg_path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
     ]);
+    let out = d.join("pred.csv");
+    let o = predict(&model, &reg, &out);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let pred = std::fs::read_to_string(&out).unwrap();
     let lines: Vec<&str> = pred.lines().collect();
     assert_eq!(lines[0], "prediction");
     assert_eq!(lines.len(), 121);
     // In-sample predictions of a smooth target are close.
-    let truth: Vec<f64> = reg
+    let truth: Vec<f64> = std::fs::read_to_string(&reg)
+        .unwrap()
         .lines()
         .skip(1)
         .map(|l| l.rsplit_once(',').unwrap().1.parse().unwrap())
@@ -188,16 +183,7 @@ fn train_then_predict_round_trips() {
     // Data with other columns is refused with the two lists.
     let wrong = d.join("wrong.csv");
     std::fs::write(&wrong, "a,c,b\n1,2,3\n").unwrap();
-    let o = panhead(&[
-        "ml",
-        "predict",
-        "--model",
-        model.to_str().unwrap(),
-        "--data",
-        wrong.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = predict(&model, &wrong, &out);
     assert_eq!(o.status.code(), Some(2));
     let msg = String::from_utf8_lossy(&o.stderr);
     assert!(
