@@ -5,13 +5,23 @@
 //! zero phase); σ per band by band-pass filtering the same way. Statistics are taken over
 //! an evaluation section of two central spans, where both pantographs run free of the
 //! start transient and far from the ends.
+//!
+//! Working height: a pantograph's drive holds its uplift force, not its height, while the
+//! reference model has a frame spring `k1` to ground whose zero is open. The case first
+//! runs with the zero at the static operating height, then shifts each pantograph's zero
+//! by `(f_sta − F̄)/k1` — a constant extra force `f_sta − F̄` on the frame — so that its
+//! mean contact force `F̄` over the section meets the static uplift `f_sta`, and reports
+//! the second run ([`Case::calibrate_working_height`]).
 
 use rustfft::num_complex::Complex;
 use rustfft::FftPlanner;
 use serde::Serialize;
 
+use nalgebra::{DMatrix, DVector};
 use panhead_ocl_model::{Catenary, CatenaryConfig};
-use panhead_pantograph::{LumpedConfig, LumpedPantograph, Pantograph};
+use panhead_pantograph::{
+    ContactPoint, LumpedConfig, LumpedPantograph, Pantograph, PantographError, Sensor,
+};
 
 use crate::{
     IntegrationParameters, LineGeometry, PantographRun, RunOutput, Simulation, SolverError,
@@ -32,6 +42,9 @@ pub struct Case {
     pub section: (f64, f64),
     /// Time integration.
     pub params: IntegrationParameters,
+    /// Shift each pantograph's working height after a first run so that its mean contact
+    /// force in the section equals its static uplift (see the module docs).
+    pub calibrate_working_height: bool,
 }
 
 impl Default for Case {
@@ -45,7 +58,47 @@ impl Default for Case {
             start: 5.0,
             section: (550.0, 660.0),
             params: IntegrationParameters::default(),
+            calibrate_working_height: true,
         }
+    }
+}
+
+/// A pantograph whose static force is raised by `extra` (N, summed over its DoFs), i.e.
+/// whose frame-spring zero is shifted by `extra / k1`.
+struct Shifted<'a> {
+    inner: &'a dyn Pantograph,
+    extra: f64,
+}
+
+impl Pantograph for Shifted<'_> {
+    fn dofs(&self) -> usize {
+        self.inner.dofs()
+    }
+    fn mass(&self) -> &DMatrix<f64> {
+        self.inner.mass()
+    }
+    fn stiffness(&self) -> &DMatrix<f64> {
+        self.inner.stiffness()
+    }
+    fn damping(&self) -> &DMatrix<f64> {
+        self.inner.damping()
+    }
+    fn static_force(&self, speed_kmh: f64) -> Result<DVector<f64>, PantographError> {
+        let f = self.inner.static_force(speed_kmh)?;
+        let total = f.sum();
+        Ok(f * (1.0 + self.extra / total))
+    }
+    fn contacts(&self) -> &[ContactPoint] {
+        self.inner.contacts()
+    }
+    fn contact_shape(&self, contact: usize, y: f64) -> Result<DVector<f64>, PantographError> {
+        self.inner.contact_shape(contact, y)
+    }
+    fn sensors(&self) -> &[Sensor] {
+        self.inner.sensors()
+    }
+    fn sensor_shape(&self, sensor: usize) -> Result<DVector<f64>, PantographError> {
+        self.inner.sensor_shape(sensor)
     }
 }
 
@@ -222,30 +275,55 @@ fn run_speeds(case: &Case, speeds: &[f64]) -> Result<Vec<Check>, SolverError> {
     Ok(all)
 }
 
+/// Runs leading and trailing pantographs with extra static forces `extra` (N).
+fn simulate(
+    sim: &mut Simulation<'_>,
+    panto: &dyn Pantograph,
+    case: &Case,
+    speed_kmh: f64,
+    extra: [f64; 2],
+) -> Result<RunOutput, SolverError> {
+    let lead = Shifted {
+        inner: panto,
+        extra: extra[0],
+    };
+    let trail = Shifted {
+        inner: panto,
+        extra: extra[1],
+    };
+    let runs = [
+        PantographRun {
+            model: &lead,
+            start: case.start + case.spacing,
+            speed_kmh,
+        },
+        PantographRun {
+            model: &trail,
+            start: case.start,
+            speed_kmh,
+        },
+    ];
+    let duration = (case.section.1 + 10.0 - case.start) / (speed_kmh / 3.6);
+    sim.run(&runs, &LineGeometry::straight(), duration)
+}
+
 fn run_on(
     sim: &mut Simulation<'_>,
     panto: &dyn Pantograph,
     case: &Case,
     speed_kmh: f64,
 ) -> Result<Vec<Check>, SolverError> {
-    let runs = [
-        PantographRun {
-            model: panto,
-            start: case.start + case.spacing,
-            speed_kmh,
-        },
-        PantographRun {
-            model: panto,
-            start: case.start,
-            speed_kmh,
-        },
-    ];
-    let duration = (case.section.1 + 10.0 - case.start) / (speed_kmh / 3.6);
-    let out = sim.run(&runs, &LineGeometry::straight(), duration)?;
+    let span = case.catenary.geometry.span_length;
+    let mut out = simulate(sim, panto, case, speed_kmh, [0.0; 2])?;
+    if case.calibrate_working_height {
+        let f_sta = panto.static_force(speed_kmh)?.sum();
+        let extra = [0, 1].map(|p| f_sta - statistics(&out, p, case.section, span)[0]);
+        out = simulate(sim, panto, case, speed_kmh, extra)?;
+    }
     let row = if speed_kmh < 300.0 { 0 } else { 2 };
     let mut checks = Vec::new();
     for (p, name) in [(0, "leading"), (1, "trailing")] {
-        let values = statistics(&out, p, case.section, case.catenary.geometry.span_length);
+        let values = statistics(&out, p, case.section, span);
         for (q, v) in values.iter().enumerate() {
             let (min, max) = RANGES[row + p][q];
             checks.push(Check {

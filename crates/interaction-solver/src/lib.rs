@@ -52,7 +52,9 @@ pub mod solver;
 pub mod structure;
 
 pub use error::SolverError;
-pub use output::{ContactTrace, ObservedTrace, RunOutput, RunStats, SensorTrace, SlackEvent};
+pub use output::{
+    ContactTrace, EnergyTrace, ObservedTrace, RunOutput, RunStats, SensorTrace, SlackEvent,
+};
 pub use params::IntegrationParameters;
 pub use setup::{LineGeometry, PantographRun};
 pub use solver::{RunSpec, Simulation, LANES};

@@ -69,6 +69,29 @@ pub struct RunStats {
     pub columns: usize,
 }
 
+/// The catenary's energy balance, one value per step (J), when
+/// [`crate::IntegrationParameters::record_energy`] is set.
+///
+/// With `E = ½·q̇ᵀMq̇ + ½·qᵀKq − f_constᵀq` (kinetic, strain, and the potential of the
+/// constant load), Newmark's average acceleration satisfies exactly
+/// `E_n − E_0 = W_n − D_n`: `W` is the work of the contact and slack-balancing forces,
+/// `Σ ½·δᵀ(f_k + f_{k+1})` with `δ` the step's increment, and `D = Σ δᵀCδ/Δt ≥ 0` the
+/// energy dissipated by the Rayleigh damping.
+///
+/// `E` itself is large (the balancing forces and stiff anchors hold gigajoules of
+/// constant-load potential) while its changes are joules, so the change is accumulated
+/// step by step, `ΔE = ½(q̇_n + q̇_{n+1})ᵀM(q̇_{n+1} − q̇_n) + ½(q_n + q_{n+1})ᵀKδ − f_constᵀδ`,
+/// rather than differenced.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct EnergyTrace {
+    /// `E_n − E_0`: change of kinetic + strain + constant-load potential energy.
+    pub change: Vec<f64>,
+    /// `W_n`: cumulative work of the contact and slack-balancing forces.
+    pub work: Vec<f64>,
+    /// `D_n`: cumulative dissipation.
+    pub dissipated: Vec<f64>,
+}
+
 /// Everything a run records.
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct RunOutput {
@@ -84,4 +107,6 @@ pub struct RunOutput {
     pub slack_events: Vec<SlackEvent>,
     /// Counters.
     pub stats: RunStats,
+    /// The energy balance, when recorded.
+    pub energy: Option<EnergyTrace>,
 }

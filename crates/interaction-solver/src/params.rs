@@ -19,6 +19,9 @@ pub struct IntegrationParameters {
     pub max_iterations: usize,
     /// Influence columns are kept where they exceed this fraction of their peak.
     pub influence_tolerance: f64,
+    /// Record the catenary's energy balance every step ([`crate::EnergyTrace`]); costs
+    /// about four banded products per step, so off by default.
+    pub record_energy: bool,
 }
 
 impl Default for IntegrationParameters {
@@ -28,6 +31,7 @@ impl Default for IntegrationParameters {
             contact_stiffness: 3.0e6,
             max_iterations: 50,
             influence_tolerance: 1e-16,
+            record_energy: false,
         }
     }
 }

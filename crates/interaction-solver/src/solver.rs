@@ -18,7 +18,7 @@ use panhead_ocl_model::banded::{BandedCholesky, FullBand};
 
 use crate::error::SolverError;
 use crate::influence::Influence;
-use crate::output::{ContactTrace, ObservedTrace, RunOutput, SensorTrace, SlackEvent};
+use crate::output::{ContactTrace, EnergyTrace, ObservedTrace, RunOutput, SensorTrace, SlackEvent};
 use crate::params::IntegrationParameters;
 use crate::setup::{setup_pantographs, LineGeometry, PantographRun};
 use crate::structure::{Structure, TensionOnly};
@@ -163,6 +163,7 @@ impl<'s> Simulation<'s> {
         let mut delta = vec![[0.0; B]; n];
         let observed = self.structure.observed();
         let f_const_all = self.f_const.clone();
+        let mut energy = p.record_energy.then(|| Energy::<B>::new(n));
         for step in 0..steps {
             let t = (step + 1) as f64 * dt;
             // Trial right-hand sides 2·f_const + f_n − 2·s_n + (4/Δt)·p_n, formed row by row
@@ -287,6 +288,18 @@ impl<'s> Simulation<'s> {
                     si[l] += (r[l] + f[l] - am * md[l]) * inv_b;
                     pi[l] = two_dt * md[l] - pi[l];
                 }
+            }
+            if let Some(e) = energy.as_mut() {
+                e.step(
+                    &delta,
+                    &fx,
+                    &q,
+                    &f_const_all,
+                    self.structure,
+                    a1,
+                    &mut lanes,
+                    step,
+                );
             }
             // Clear the sparse forces: f_n entries were added before the solve (the lane's
             // previous list) and f_{n+1} after; both lists' DoFs are cleared.
@@ -706,4 +719,83 @@ struct Forces {
     contact: Vec<f64>,
     dropper: Vec<(usize, f64)>,
     iterations: usize,
+}
+
+/// The energy bookkeeping of [`crate::EnergyTrace`], lane by lane; products are formed
+/// afresh from the structure's matrices, independently of the carried `K·q` and `M·q̇`.
+struct Energy<const B: usize> {
+    vel: Vec<[f64; B]>,
+    change: [f64; B],
+    work: [f64; B],
+    dissipated: [f64; B],
+}
+
+fn lane_of<const B: usize>(v: &[[f64; B]], l: usize) -> Vec<f64> {
+    v.iter().map(|x| x[l]).collect()
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+impl<const B: usize> Energy<B> {
+    /// Runs start at rest.
+    fn new(n: usize) -> Self {
+        Energy {
+            vel: vec![[0.0; B]; n],
+            change: [0.0; B],
+            work: [0.0; B],
+            dissipated: [0.0; B],
+        }
+    }
+
+    /// Books step `step`: `delta` = q_{n+1} − q_n, `fx` = f_n + f_{n+1} (sparse forces),
+    /// `q` = q_{n+1}.
+    #[allow(clippy::too_many_arguments)]
+    fn step(
+        &mut self,
+        delta: &[[f64; B]],
+        fx: &[[f64; B]],
+        q: &[[f64; B]],
+        f_const: &[f64],
+        st: &dyn Structure,
+        two_over_dt: f64,
+        lanes: &mut [Lane],
+        step: usize,
+    ) {
+        let (alpha, beta) = st.rayleigh();
+        for (l, lane) in lanes.iter_mut().enumerate() {
+            if step >= lane.steps {
+                continue;
+            }
+            let d = lane_of(delta, l);
+            let v0 = lane_of(&self.vel, l);
+            let v1: Vec<f64> = d
+                .iter()
+                .zip(&v0)
+                .map(|(di, vi)| two_over_dt * di - vi)
+                .collect();
+            for (i, vi) in v1.iter().enumerate() {
+                self.vel[i][l] = *vi;
+            }
+            let (md, kd) = (st.mass().mul_vec(&d), st.stiffness().mul_vec(&d));
+            let dv: Vec<f64> = v1.iter().zip(&v0).map(|(a, b)| a - b).collect();
+            let sv: Vec<f64> = v1.iter().zip(&v0).map(|(a, b)| a + b).collect();
+            let mdv = st.mass().mul_vec(&dv);
+            // ½(q_n + q_{n+1}) = q_{n+1} − ½δ.
+            let qm: Vec<f64> = lane_of(q, l)
+                .iter()
+                .zip(&d)
+                .map(|(a, b)| a - 0.5 * b)
+                .collect();
+            self.change[l] += 0.5 * dot(&sv, &mdv) + dot(&qm, &kd) - dot(f_const, &d);
+            self.work[l] += 0.5 * dot(&d, &lane_of(fx, l));
+            // ½ δᵀC(q̇_n + q̇_{n+1}) with q̇_n + q̇_{n+1} = (2/Δt)·δ.
+            self.dissipated[l] += 0.5 * two_over_dt * (alpha * dot(&d, &md) + beta * dot(&d, &kd));
+            let trace = lane.out.energy.get_or_insert_with(EnergyTrace::default);
+            trace.change.push(self.change[l]);
+            trace.work.push(self.work[l]);
+            trace.dissipated.push(self.dissipated[l]);
+        }
+    }
 }

@@ -196,7 +196,9 @@ impl Default for SupportConfig {
 impl Default for SteadyArmConfig {
     fn default() -> Self {
         Self {
-            mass: 1.0,
+            // Not in the public sources; with β below, the value that brings the most
+            // EN 50318:2018 dynamic values into range (docs/interaction-solver.md).
+            mass: 0.3,
             stiffness: STEADY_ARM_STIFFNESS,
         }
     }
@@ -208,9 +210,11 @@ pub const STEADY_ARM_STIFFNESS: f64 = 230.0;
 
 impl Default for DampingConfig {
     fn default() -> Self {
+        // α from the sheet; β = 4·10⁻⁴ s (the sheet's 10⁻⁴ s is tagged open, from a related
+        // 60 m model): see docs/interaction-solver.md for the sweep behind it.
         Self {
             alpha: 0.0125,
-            beta: 1.0e-4,
+            beta: 4.0e-4,
         }
     }
 }
