@@ -188,6 +188,11 @@ impl FullBand {
     #[inline]
     pub fn row_lanes<const L: usize>(&self, i: usize, x: &[[f64; L]]) -> [f64; L] {
         let (n, kd) = (self.n, self.kd);
+        // The paper's mesh has kd = 7: a kernel with the bandwidth fixed at compile time
+        // (see `solve_lanes_with`).
+        if kd == 7 && i >= 7 && i + 7 < n {
+            return self.row_lanes_fixed::<L, 7, 15>(i, x);
+        }
         let w = 2 * kd + 1;
         let lo = i.saturating_sub(kd);
         let hi = (i + kd + 1).min(n);
@@ -199,6 +204,29 @@ impl FullBand {
             }
         }
         acc
+    }
+
+    /// An interior row with the bandwidth known at compile time: three independent
+    /// accumulators break the chain of additions.
+    #[inline(always)]
+    fn row_lanes_fixed<const L: usize, const KD: usize, const W: usize>(
+        &self,
+        i: usize,
+        x: &[[f64; L]],
+    ) -> [f64; L] {
+        let row: &[f64; W] = self.rows[i * W..(i + 1) * W].try_into().expect("band row");
+        let xs: &[[f64; L]; W] = x[i - KD..i + KD + 1].try_into().expect("band window");
+        let mut acc = [[0.0; L]; 3];
+        for k in 0..W {
+            for l in 0..L {
+                acc[k % 3][l] += row[k] * xs[k][l];
+            }
+        }
+        let mut out = [0.0; L];
+        for l in 0..L {
+            out[l] = acc[0][l] + acc[1][l] + acc[2][l];
+        }
+        out
     }
 
     /// `y ← A·x`.
@@ -330,11 +358,13 @@ impl BandedCholesky {
 
     /// Backward pass `Lᵀ·X = Y` over interleaved lanes.
     fn backward_lanes<const L: usize>(&self, b: &mut [[f64; L]]) {
-        let (kd, w) = (self.kd, self.kd + 1);
-        for i in (0..self.n).rev() {
+        let (n, kd) = (self.n, self.kd);
+        let start = if kd == 7 && n > 7 { n - 7 } else { 0 };
+        let w = kd + 1;
+        for i in (start..n).rev() {
             let row = &self.u[i * w..(i + 1) * w];
             let mut s = b[i];
-            for k in 1..=kd.min(self.n - 1 - i) {
+            for k in 1..=kd.min(n - 1 - i) {
                 let a = row[k];
                 let bk = &b[i + k];
                 for (sv, bv) in s.iter_mut().zip(bk) {
@@ -343,6 +373,35 @@ impl BandedCholesky {
             }
             let d = self.dinv[i];
             b[i] = s.map(|v| v * d);
+        }
+        if start > 0 {
+            self.backward_lanes_fixed::<L, 7, 8>(b, start);
+        }
+    }
+
+    /// Rows `[0, end)` of the backward pass with the bandwidth known at compile time; the
+    /// terms that do not wait on the row just finished are summed first (and in two
+    /// accumulators), so consecutive rows overlap.
+    fn backward_lanes_fixed<const L: usize, const KD: usize, const W: usize>(
+        &self,
+        b: &mut [[f64; L]],
+        end: usize,
+    ) {
+        for i in (0..end).rev() {
+            let row: &[f64; W] = self.u[i * W..(i + 1) * W].try_into().expect("band row");
+            let next: &[[f64; L]; KD] = b[i + 1..i + 1 + KD].try_into().expect("band window");
+            let mut far = [[0.0; L]; 2];
+            for k in 1..KD {
+                for l in 0..L {
+                    far[k % 2][l] += row[k + 1] * next[k][l];
+                }
+            }
+            let d = self.dinv[i];
+            let mut out = b[i];
+            for l in 0..L {
+                out[l] = (out[l] - (far[0][l] + far[1][l]) - row[1] * next[0][l]) * d;
+            }
+            b[i] = out;
         }
     }
 
@@ -356,7 +415,14 @@ impl BandedCholesky {
     ) {
         assert_eq!(b.len(), self.n);
         let (kd, w) = (self.kd, self.kd + 1);
-        for i in 0..self.n {
+        // The paper's mesh has kd = 7: with the bandwidth fixed at compile time, the terms that
+        // do not wait on the previous row are summed first, in two accumulators, which breaks
+        // the dependency chain of one or two lanes (a single run's steps got 25–40 % faster in
+        // interleaved timings). Every lane count takes the same kernel, so a batched run
+        // rounds exactly like a single one.
+        let fixed = kd == 7;
+        let generic_end = if fixed { self.n.min(7) } else { self.n };
+        for i in 0..generic_end {
             let row = &self.l[i * w..(i + 1) * w];
             let mut s = rhs(i);
             let lo = i.saturating_sub(kd);
@@ -367,6 +433,25 @@ impl BandedCholesky {
             }
             let d = self.dinv[i];
             b[i] = s.map(|v| v * d);
+        }
+        if fixed {
+            for i in generic_end..self.n {
+                let row: &[f64; 8] = self.l[i * 8..(i + 1) * 8].try_into().expect("band row");
+                let prev: &[[f64; L]; 7] = b[i - 7..i].try_into().expect("band window");
+                let mut far = [[0.0; L]; 2];
+                for k in 0..6 {
+                    for l in 0..L {
+                        far[k % 2][l] += row[k] * prev[k][l];
+                    }
+                }
+                let s = rhs(i);
+                let d = self.dinv[i];
+                let mut out = [0.0; L];
+                for l in 0..L {
+                    out[l] = (s[l] - (far[0][l] + far[1][l]) - row[6] * prev[6][l]) * d;
+                }
+                b[i] = out;
+            }
         }
         self.backward_lanes(b);
     }
@@ -420,6 +505,29 @@ mod tests {
         }
     }
 
+    /// The fixed-bandwidth kernels (kd = 7) against the matrix itself.
+    #[test]
+    fn fixed_kernels_match_the_matrix() {
+        let a = test_matrix(60, 7);
+        let chol = a.cholesky().unwrap();
+        let full = a.to_full();
+        let x: Vec<[f64; 2]> = (0..60)
+            .map(|i| [(i as f64 * 0.3).sin(), (i as f64 * 0.7).cos()])
+            .collect();
+        let prod: Vec<[f64; 2]> = (0..60).map(|i| full.row_lanes(i, &x)).collect();
+        let mut solved = x.clone();
+        chol.solve_lanes_with(&mut solved, |i| x[i]);
+        for l in 0..2 {
+            let xl: Vec<f64> = x.iter().map(|v| v[l]).collect();
+            let sl: Vec<f64> = solved.iter().map(|v| v[l]).collect();
+            let (ax, asl) = (a.mul_vec(&xl), a.mul_vec(&sl));
+            for i in 0..60 {
+                assert!((prod[i][l] - ax[i]).abs() < 1e-12, "product row {i}");
+                assert!((asl[i] - xl[i]).abs() < 1e-12, "solve row {i}");
+            }
+        }
+    }
+
     #[test]
     fn lanes_match_single_vectors() {
         let a = test_matrix(60, 7);
@@ -435,9 +543,13 @@ mod tests {
         for l in 0..3 {
             let x = chol.solve(&xs[l]);
             let y = a.mul_vec(&xs[l]);
+            // The lane solve inverts A on its own, not only agrees with the scalar solve.
+            let solved: Vec<f64> = (0..60).map(|i| lanes[i][l]).collect();
+            let back = a.mul_vec(&solved);
             for i in 0..60 {
                 assert!((lanes[i][l] - x[i]).abs() < 1e-14);
                 assert!((prod[i][l] - y[i]).abs() < 1e-12);
+                assert!((back[i] - xs[l][i]).abs() < 1e-12);
             }
         }
     }
