@@ -77,6 +77,12 @@ fn json_of(out: &Output) -> Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
+fn assert_keys(v: &Value, keys: &[&str]) {
+    for key in keys {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+}
+
 fn run_json(args: &[&str]) -> Value {
     let args = quick(args);
     json_of(&panhead(
@@ -98,9 +104,7 @@ fn cv_json_has_the_contract_keys() {
         "--task",
         "regression",
     ]);
-    for key in ["leader", "leaderboard", "rmse", "rmse_ci95"] {
-        assert!(v.get(key).is_some(), "missing {key}: {v}");
-    }
+    assert_keys(&v, &["leader", "leaderboard", "rmse", "rmse_ci95"]);
     let board = v["leaderboard"].as_array().unwrap();
     assert_eq!(board[0]["model"], v["leader"]);
     for e in board {
@@ -120,19 +124,20 @@ fn cv_json_has_the_contract_keys() {
         "--task",
         "classification",
     ]);
-    for key in [
-        "leader",
-        "leaderboard",
-        "aucpr",
-        "average_precision",
-        "auc",
-        "f1_threshold",
-        "f2_threshold",
-        "confusion_f1",
-        "confusion_f2",
-    ] {
-        assert!(v.get(key).is_some(), "missing {key}: {v}");
-    }
+    assert_keys(
+        &v,
+        &[
+            "leader",
+            "leaderboard",
+            "aucpr",
+            "average_precision",
+            "auc",
+            "f1_threshold",
+            "f2_threshold",
+            "confusion_f1",
+            "confusion_f2",
+        ],
+    );
     let c = &v["confusion_f1"];
     let total: u64 = ["tn", "fp", "fn", "tp"]
         .iter()

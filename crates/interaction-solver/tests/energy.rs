@@ -54,6 +54,8 @@ fn undamped_energy_changes_only_by_the_work_of_the_forces() {
     );
     assert!(e.dissipated.iter().all(|&d| d == 0.0));
     let r = imbalance(&e);
+    // Printed for the docs: `cargo test ... --test energy -- --nocapture`.
+    eprintln!("undamped relative imbalance {r:.2e}");
     assert!(r < 1e-9, "relative imbalance {r}");
 }
 
@@ -61,6 +63,7 @@ fn undamped_energy_changes_only_by_the_work_of_the_forces() {
 fn damped_energy_balance_includes_a_growing_dissipation() {
     let (e, _) = run(0.0125, 1e-4, 200.0);
     let r = imbalance(&e);
+    eprintln!("damped relative imbalance {r:.2e}");
     assert!(r < 1e-9, "relative imbalance {r}");
     assert!(e.dissipated.windows(2).all(|w| w[1] >= w[0]));
     assert!(*e.dissipated.last().unwrap() > 0.0);

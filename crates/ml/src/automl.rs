@@ -179,8 +179,9 @@ pub struct CvReport {
 /// A cross-validated candidate.
 struct Scored {
     name: String,
-    spec: Option<ModelSpec>,
-    /// Base models of an ensemble: indices into the base list, with the metalearner.
+    /// Index of a base model in the candidate list.
+    candidate: Option<usize>,
+    /// Base models of an ensemble: candidate indices, with the metalearner.
     ensemble: Option<(Vec<usize>, MetaLearner)>,
     oof: Vec<f64>,
     metric: f64,
@@ -234,13 +235,9 @@ pub fn train(
         )
     };
     let predictor = match &leader.ensemble {
-        None => {
-            let i = specs
-                .iter()
-                .position(|s| Some(s) == leader.spec.as_ref())
-                .expect("a base leader has a spec");
-            Predictor::Single(fit_all(i)?)
-        }
+        None => Predictor::Single(fit_all(
+            leader.candidate.expect("a base leader is a candidate"),
+        )?),
         Some((members, meta)) => {
             // Drop zero-weight members: they do not change the prediction.
             let keep: Vec<usize> = (0..members.len())
@@ -318,7 +315,6 @@ fn search(
 
     let mut scored = Vec::new();
     let mut failed = Vec::new();
-    let mut base_index = Vec::new();
     for (m, chunk) in results.chunks(k).enumerate() {
         let mut oof = vec![0.0; n];
         let mut seconds = 0.0;
@@ -339,10 +335,9 @@ fn search(
             failed.push((names[m].clone(), e));
             continue;
         }
-        base_index.push(m);
         scored.push(Scored {
             name: names[m].clone(),
-            spec: Some(specs[m].clone()),
+            candidate: Some(m),
             ensemble: None,
             metric: metric(task, &data.y, &oof),
             oof,
@@ -363,11 +358,11 @@ fn search(
     if params.stacked_ensembles && scored.len() >= 2 {
         let all: Vec<usize> = (0..scored.len()).collect();
         let mut best_of_family: Vec<usize> = Vec::new();
+        let family = |s: &Scored| s.candidate.map(|c| specs[c].family());
         for (i, s) in scored.iter().enumerate() {
-            let fam = s.spec.as_ref().map(ModelSpec::family);
             match best_of_family
                 .iter()
-                .position(|&j| scored[j].spec.as_ref().map(ModelSpec::family) == fam)
+                .position(|&j| family(&scored[j]) == family(s))
             {
                 Some(p) if better(task, s.metric, scored[best_of_family[p]].metric) => {
                     best_of_family[p] = i
@@ -379,7 +374,7 @@ fn search(
         best_of_family.sort_unstable();
         for (label, members) in [("AllModels", all), ("BestOfFamily", best_of_family)] {
             if members.len() >= 2 {
-                let e = stack(data, &parts, &scored, &members, &base_index);
+                let e = stack(data, &parts, &scored, &members);
                 scored.push(Scored {
                     name: format!("StackedEnsemble_{label}"),
                     ..e
@@ -405,7 +400,7 @@ fn search(
                 model: s.name.clone(),
                 metric: s.metric,
                 seconds: s.seconds,
-                params: s.spec.clone(),
+                params: s.candidate.map(|c| specs[c].clone()),
                 weights: s.ensemble.as_ref().map(|(members, meta)| {
                     members
                         .iter()
@@ -463,13 +458,12 @@ fn search(
 /// Cross-validates a stacked ensemble of `members` (indices into `scored`): for each fold,
 /// the metalearner is fitted on the other folds' out-of-fold predictions and predicts the
 /// held-out fold (H2O's way of scoring an ensemble). The returned metalearner is fitted on
-/// every row. Member indices are mapped back to candidate indices through `base_index`.
+/// every row.
 fn stack(
     data: &Dataset,
     parts: &[(Vec<usize>, Vec<usize>)],
     scored: &[Scored],
     members: &[usize],
-    base_index: &[usize],
 ) -> Scored {
     let task = data.task;
     let logistic = task == Task::Classification;
@@ -495,8 +489,14 @@ fn stack(
     let meta = MetaLearner::fit(&level_one, m, &data.y, logistic);
     Scored {
         name: String::new(),
-        spec: None,
-        ensemble: Some((members.iter().map(|&j| base_index[j]).collect(), meta)),
+        candidate: None,
+        ensemble: Some((
+            members
+                .iter()
+                .map(|&j| scored[j].candidate.expect("members are base models"))
+                .collect(),
+            meta,
+        )),
         metric: metric(task, &data.y, &oof),
         oof,
         seconds: start.elapsed().as_secs_f64(),

@@ -405,6 +405,34 @@ impl BandedCholesky {
         }
     }
 
+    /// Rows `[start, n)` of the forward pass with the bandwidth known at compile time; the
+    /// terms that do not wait on the previous row are summed first (and in two
+    /// accumulators), so consecutive rows overlap.
+    fn forward_lanes_fixed<const L: usize, const KD: usize, const W: usize>(
+        &self,
+        b: &mut [[f64; L]],
+        start: usize,
+        rhs: &impl Fn(usize) -> [f64; L],
+    ) {
+        for i in start..self.n {
+            let row: &[f64; W] = self.l[i * W..(i + 1) * W].try_into().expect("band row");
+            let prev: &[[f64; L]; KD] = b[i - KD..i].try_into().expect("band window");
+            let mut far = [[0.0; L]; 2];
+            for k in 0..KD - 1 {
+                for l in 0..L {
+                    far[k % 2][l] += row[k] * prev[k][l];
+                }
+            }
+            let s = rhs(i);
+            let d = self.dinv[i];
+            let mut out = [0.0; L];
+            for l in 0..L {
+                out[l] = (s[l] - (far[0][l] + far[1][l]) - row[KD - 1] * prev[KD - 1][l]) * d;
+            }
+            b[i] = out;
+        }
+    }
+
     /// Forward and backward passes for `L` interleaved right-hand sides, the right-hand side
     /// of row `i` produced by `rhs(i)` as the forward pass reaches it (so it is never
     /// stored): `b` receives `A⁻¹·rhs`.
@@ -435,23 +463,7 @@ impl BandedCholesky {
             b[i] = s.map(|v| v * d);
         }
         if fixed {
-            for i in generic_end..self.n {
-                let row: &[f64; 8] = self.l[i * 8..(i + 1) * 8].try_into().expect("band row");
-                let prev: &[[f64; L]; 7] = b[i - 7..i].try_into().expect("band window");
-                let mut far = [[0.0; L]; 2];
-                for k in 0..6 {
-                    for l in 0..L {
-                        far[k % 2][l] += row[k] * prev[k][l];
-                    }
-                }
-                let s = rhs(i);
-                let d = self.dinv[i];
-                let mut out = [0.0; L];
-                for l in 0..L {
-                    out[l] = (s[l] - (far[0][l] + far[1][l]) - row[6] * prev[6][l]) * d;
-                }
-                b[i] = out;
-            }
+            self.forward_lanes_fixed::<L, 7, 8>(b, generic_end, &rhs);
         }
         self.backward_lanes(b);
     }
