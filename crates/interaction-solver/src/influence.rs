@@ -40,18 +40,29 @@ impl Influence {
     pub fn new(factor: &BandedCholesky, tolerance: f64) -> Self {
         let n = factor.order();
         let probe = n / 2;
-        let mut w = 32;
-        loop {
+        let fits = |w: usize| {
             let (lo, col) = factor.inverse_column_window(probe, w);
             let peak = col.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let edge = col[..(probe - lo).clamp(1, 8)]
                 .iter()
                 .chain(col[col.len().saturating_sub(8)..].iter())
                 .fold(0.0f64, |m, v| m.max(v.abs()));
-            if edge <= tolerance * peak || w >= n {
-                break;
-            }
+            edge <= tolerance * peak || w >= n
+        };
+        // Doubling, then bisection to 8 rows: every row of the windows costs a multiply-add
+        // per force and step.
+        let mut w = 32;
+        while !fits(w) {
             w *= 2;
+        }
+        let mut short = w / 2;
+        while w - short > 8 {
+            let mid = (short + w) / 2;
+            if fits(mid) {
+                w = mid;
+            } else {
+                short = mid;
+            }
         }
         Self {
             half_width: w,

@@ -30,9 +30,6 @@ pub struct Simulation<'s> {
     structure: &'s dyn Structure,
     params: IntegrationParameters,
     dense: DenseStep,
-    /// `K_int = A·M + B·K`.
-    a: f64,
-    b: f64,
     factor: BandedCholesky,
     influence: Influence,
     droppers: Vec<TensionOnly>,
@@ -87,6 +84,12 @@ impl<'s> Simulation<'s> {
         let mut kint = structure.mass().clone();
         kint.scale_add(a, b, structure.stiffness());
         let factor = kint.cholesky()?;
+        let coef = StepCoefficients {
+            a2: 2.0 * a1,
+            am: a,
+            inv_b: 1.0 / b,
+            two_dt: a1,
+        };
         let influence = Influence::new(&factor, params.influence_tolerance);
         let q_static = structure.static_state();
         let droppers = structure.tension_only();
@@ -110,9 +113,7 @@ impl<'s> Simulation<'s> {
         Ok(Self {
             structure,
             params,
-            dense: DenseStep::new(&factor, structure.mass())?,
-            a,
-            b,
+            dense: DenseStep::new(&factor, structure.mass(), coef)?,
             factor,
             influence,
             droppers,
@@ -187,20 +188,14 @@ impl<'s> Simulation<'s> {
             let s0 = self.structure.stiffness().mul_vec(&q0);
             for i in 0..n {
                 q[i][l] = q0[i];
-                s[i][l] = s0[i] - self.f_const[i];
+                s[i][l] = DenseStep::scaled_stiffness_term(s0[i] - self.f_const[i]);
             }
         }
         // The increment, padded at both ends for the band kernels: row i at i + pad.
         let pad = self.dense.pad();
-        let mut delta = vec![[0.0; B]; n + 2 * pad];
+        let mut delta = vec![[0.0; B]; self.dense.padded_len()];
         let observed = self.structure.observed();
         let mut energy = p.record_energy.then(|| Energy::<B>::new(n));
-        let coef = StepCoefficients {
-            a2,
-            am: self.a,
-            inv_b: 1.0 / self.b,
-            two_dt: 0.5 * a2,
-        };
         let mut sparse: Vec<(usize, [f64; B])> = Vec::new();
         let mut correction: Vec<f64> = Vec::new();
         let mut elong: Vec<[f64; B]> = Vec::with_capacity(self.droppers.len());
@@ -222,10 +217,15 @@ impl<'s> Simulation<'s> {
         for step in 0..steps {
             let t = (step + 1) as f64 * dt;
             // Trial right-hand sides 2·f_const + f_n − 2·s_n + (4/Δt)·p_n, formed row by row
-            // inside the forward pass; a finished lane gets zero and stands still.
-            let mut live = [0.0; B];
+            // inside the forward pass; a finished lane's state is zeroed, so that it gets
+            // zero and stands still.
             for (l, lane) in lanes.iter().enumerate() {
-                live[l] = if step < lane.steps { 1.0 } else { 0.0 };
+                if step == lane.steps {
+                    for (si, pi) in s.iter_mut().zip(pm.iter_mut()) {
+                        si[l] = 0.0;
+                        pi[l] = 0.0;
+                    }
+                }
             }
             let mut contacts = Vec::with_capacity(lanes.len());
             for (l, lane) in lanes.iter().enumerate() {
@@ -244,7 +244,7 @@ impl<'s> Simulation<'s> {
                     .filter(|(_, lane)| step < lane.steps)
                     .flat_map(|(l, lane)| lane.f_prev.iter().map(move |&(d, f)| (d, l, f))),
             );
-            self.dense.forward(&mut delta, &s, &pm, live, coef, &sparse);
+            self.dense.forward(&mut delta, &s, &pm, &sparse);
             self.dense.backward(&mut delta);
             // Every dropper's known elongation e_n + δ_kn[top] − δ_kn[bottom], all lanes at
             // once (a row holds them all).
@@ -358,14 +358,13 @@ impl<'s> Simulation<'s> {
             }
             // One pass: M·δ by rows, K·δ = (K_int·δ − A·M·δ)/B with K_int·δ the full
             // right-hand side (its dense part formed again from the old s' and p), then
-            // q += δ, s' += K·δ, p = (2/Δt)·M·δ − p; the sparse forces' share of K·δ
-            // (f_n + f_{n+1})/B is added at their rows.
-            self.dense
-                .update(&delta, &mut q, &mut s, &mut pm, live, coef);
+            // q += δ, s' += K·δ, p = (2/Δt)·M·δ − p (held scaled, see `step`); the sparse
+            // forces' share of K·δ, (f_n + f_{n+1})/B, is added at their rows.
+            self.dense.update(&delta, &mut q, &mut s, &mut pm);
             for (l, lane) in lanes.iter().enumerate() {
                 if step < lane.steps {
                     for &(d, f) in lane.f_prev.iter().chain(&lane.f_old) {
-                        s[d][l] += f * coef.inv_b;
+                        s[d][l] += self.dense.force_share(f);
                     }
                 }
             }

@@ -1,23 +1,28 @@
 //! The dense part of a Newmark step, for `B` runs advanced together ("lanes").
 //!
 //! Vectors are interleaved, `[f64; B]` per DoF, so every operation works on all runs at
-//! once and maps onto SIMD registers. The step is three passes over the rows:
+//! once and maps onto SIMD registers. Each lane's state is `(q, ŝ, p̂)` with
+//! `ŝ = −2·(K·q − f_const)` and `p̂ = (4/Δt)·M·q̇`, scaled so that the trial right-hand
+//! side of a step is a plain sum, `b = p̂ + ŝ + f_n`. The step is three passes over the
+//! rows:
 //!
-//! 1. forward: the trial right-hand side `b = live·((4/Δt)·p − 2·s') + f_n` formed row by
-//!    row (`s' = K·q − f_const`, `p = M·q̇`) and `L·y = b` solved as it goes;
+//! 1. forward: `b` formed row by row and `L·y = b` solved as it goes;
 //! 2. backward: `Lᵀ·δ = y`;
 //! 3. update, after the caller added the contact and slack corrections to `δ`:
-//!    `q += δ`, `s' += (b − A·M·δ)/B`, `p = (2/Δt)·M·δ − p`.
+//!    `q += δ`, `ŝ += −(2/B)·(b − A·M·δ)`, `p̂ = (8/Δt²)·M·δ − p̂` (the caller adds the
+//!    sparse forces' share, [`DenseStep::force_share`]).
 //!
-//! Why this layout: the passes are bound by memory traffic and by the instructions spent per
-//! row, so each row reads as little as it can and every matrix value serves all lanes. `L`'s
-//! rows are
+//! A lane whose run has ended is given `ŝ = p̂ = 0` and no forces: its `b` and `δ` are
+//! zero and it stands still, with no per-lane mask in the passes.
+//!
+//! Why this layout: the passes are bound by the instructions spent per row, so each row
+//! does as little as it can and every matrix value serves all lanes. `L`'s rows are
 //! pre-scaled by their reciprocal pivot, so both triangular passes use one band (8 values
-//! per row for the paper's mesh) and each row's recurrence waits on a single multiply-add;
-//! the backward pass keeps the rows still to be finished in registers. `M` is stored as
-//! its distinct rows, each as its nonzeros only, plus an index (uniform elements give a few
-//! hundred distinct rows on thousands, with at most six nonzeros each). The bandwidth is
-//! fixed at compile time, padded up to 7, 15, 31 or 63.
+//! per row for the paper's mesh) and each row's recurrence waits on a single multiply-add:
+//! the forward pass keeps the two latest rows in registers, the backward pass the rows
+//! still to be finished. `M` is stored as its distinct rows, each as its nonzeros only, plus an
+//! index (uniform elements give a few hundred distinct rows on thousands, with at most six
+//! nonzeros each). The bandwidth is fixed at compile time, padded up to 7, 15, 31 or 63.
 
 use std::collections::HashMap;
 
@@ -25,12 +30,12 @@ use panhead_ocl_model::banded::{BandedCholesky, SymBanded};
 
 use crate::error::SolverError;
 
-/// Scalars of the step: `p` and `s'` updates and the trial right-hand side.
+/// Scalars of the step, from `K_int = A·M + B·K`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct StepCoefficients {
-    /// `4/Δt` (multiplies `p = M·q̇` in the right-hand side).
+    /// `4/Δt`.
     pub a2: f64,
-    /// `A` of `K_int = A·M + B·K`.
+    /// `A`.
     pub am: f64,
     /// `1/B`.
     pub inv_b: f64,
@@ -55,6 +60,11 @@ pub(crate) struct DenseStep {
     mass_vals: Vec<f64>,
     /// Row `i` of `M` is `mass_rows[mass_index[i]]`.
     mass_index: Vec<u32>,
+    /// Update of `ŝ`: `ŝ += cb·b + cm·M·δ`, `cb = −2/B`, `cm = 2·A/B`.
+    cb: f64,
+    cm: f64,
+    /// Update of `p̂`: `p̂ = cp·M·δ − p̂`, `cp = (4/Δt)·(2/Δt)`.
+    cp: f64,
 }
 
 /// Slots per row of `M` with compiled kernels (beam and bar elements on a line give 5 or 6
@@ -65,8 +75,12 @@ const MASS_SLOTS: [usize; 6] = [6, 8, 16, 32, 64, 128];
 const BANDWIDTHS: [usize; 4] = [7, 15, 31, 63];
 
 impl DenseStep {
-    /// Lays out `factor` (of `K_int`) and `mass`.
-    pub fn new(factor: &BandedCholesky, mass: &SymBanded) -> Result<Self, SolverError> {
+    /// Lays out `factor` (of `K_int`) and `mass` for a step with coefficients `c`.
+    pub fn new(
+        factor: &BandedCholesky,
+        mass: &SymBanded,
+        c: StepCoefficients,
+    ) -> Result<Self, SolverError> {
         let n = factor.order();
         let kd0 = factor.half_bandwidth().max(mass.half_bandwidth());
         let kd = *BANDWIDTHS
@@ -79,12 +93,13 @@ impl DenseStep {
             })?;
         let (band, dinv) = (factor.lower_band(), factor.reciprocal_pivots());
         let fk = factor.half_bandwidth();
-        let mut l = vec![0.0; n * (kd + 1)];
+        let w = kd + 1;
+        let mut l = vec![0.0; n * w];
         for i in 0..n {
             for j in i.saturating_sub(fk)..i {
-                l[i * (kd + 1) + kd - (i - j)] = band[i * (fk + 1) + fk - (i - j)] * dinv[i];
+                l[i * w + kd - (i - j)] = band[i * (fk + 1) + fk - (i - j)] * dinv[i];
             }
-            l[i * (kd + 1) + kd] = dinv[i];
+            l[i * w + kd] = dinv[i];
         }
         let rows: Vec<Vec<(u8, f64)>> = (0..n)
             .map(|i| {
@@ -126,12 +141,32 @@ impl DenseStep {
             mass_cols,
             mass_vals,
             mass_index,
+            cb: -2.0 * c.inv_b,
+            cm: 2.0 * c.am * c.inv_b,
+            cp: c.a2 * c.two_dt,
         })
     }
 
-    /// Rows of padding before (and after) row 0 (and row n − 1) of the increment vector.
+    /// Rows of padding before row 0 of the increment vector (row `i` is at `i + pad`).
     pub fn pad(&self) -> usize {
         self.kd
+    }
+
+    /// Length of the padded increment vector: [`Self::pad`] zero rows before row 0 and
+    /// `pad + 1` after row `n − 1` (the update pass reads windows of `2·pad + 2` rows).
+    pub fn padded_len(&self) -> usize {
+        self.n + 2 * self.kd + 1
+    }
+
+    /// The state's `ŝ` for a given `s' = K·q − f_const`.
+    pub fn scaled_stiffness_term(s: f64) -> f64 {
+        -2.0 * s
+    }
+
+    /// What a force `f` (N) of the step's right-hand side, at its row, adds to `ŝ` in the
+    /// update (each force is counted as `f_{n+1}` in its step and `f_n` in the next).
+    pub fn force_share(&self, f: f64) -> f64 {
+        self.cb * f
     }
 
     /// Number of distinct rows of `M` stored.
@@ -140,24 +175,21 @@ impl DenseStep {
         self.mass_vals.len() / self.nz
     }
 
-    /// Forward pass: `y ← L⁻¹·b`, with `b` formed from `s'` and `p` as described in the
-    /// module guide plus the sparse forces `sparse` (sorted by row, one entry per row).
-    /// `y` is padded by [`Self::pad`] zero rows at both ends.
-    #[allow(clippy::too_many_arguments)]
+    /// Forward pass: `y ← L⁻¹·b`, `b = p̂ + ŝ` plus the sparse forces `sparse` (sorted
+    /// by row, one entry per row). `y` is padded as [`Self::padded_len`] says, the padding
+    /// left zero.
     pub fn forward<const B: usize>(
         &self,
         y: &mut [[f64; B]],
         s: &[[f64; B]],
         p: &[[f64; B]],
-        live: [f64; B],
-        c: StepCoefficients,
         sparse: &[(usize, [f64; B])],
     ) {
         match self.kd {
-            7 => self.forward_fixed::<B, 7, 8>(y, s, p, live, c.a2, sparse),
-            15 => self.forward_fixed::<B, 15, 16>(y, s, p, live, c.a2, sparse),
-            31 => self.forward_fixed::<B, 31, 32>(y, s, p, live, c.a2, sparse),
-            _ => self.forward_fixed::<B, 63, 64>(y, s, p, live, c.a2, sparse),
+            7 => self.forward_fixed::<B, 7, 8>(y, s, p, sparse),
+            15 => self.forward_fixed::<B, 15, 16>(y, s, p, sparse),
+            31 => self.forward_fixed::<B, 31, 32>(y, s, p, sparse),
+            _ => self.forward_fixed::<B, 63, 64>(y, s, p, sparse),
         }
     }
 
@@ -171,25 +203,29 @@ impl DenseStep {
         }
     }
 
-    /// Update pass: `q += δ`, `s' += (b − A·M·δ)/B`, `p = (2/Δt)·M·δ − p`, with `b` the dense
-    /// part of the right-hand side (the caller adds the sparse forces' share of `s'`).
-    #[allow(clippy::too_many_arguments)]
+    /// Update pass: `q += δ`, `ŝ += −(2/B)·(b − A·M·δ)`, `p̂ = (8/Δt²)·M·δ − p̂`, with
+    /// `b = p̂ + ŝ` the dense part of the right-hand side (the caller adds the sparse
+    /// forces' share to `ŝ`).
     pub fn update<const B: usize>(
         &self,
         delta: &[[f64; B]],
         q: &mut [[f64; B]],
         s: &mut [[f64; B]],
         p: &mut [[f64; B]],
-        live: [f64; B],
-        c: StepCoefficients,
     ) {
-        match self.nz {
-            6 => self.update_fixed::<B, 6>(delta, q, s, p, live, c),
-            8 => self.update_fixed::<B, 8>(delta, q, s, p, live, c),
-            16 => self.update_fixed::<B, 16>(delta, q, s, p, live, c),
-            32 => self.update_fixed::<B, 32>(delta, q, s, p, live, c),
-            64 => self.update_fixed::<B, 64>(delta, q, s, p, live, c),
-            _ => self.update_fixed::<B, 128>(delta, q, s, p, live, c),
+        // The mass window is 2·kd + 1 rows rounded up to a power of two.
+        match (self.kd, self.nz) {
+            (7, 6) => self.update_fixed::<B, 6, 16>(delta, q, s, p),
+            (7, 8) => self.update_fixed::<B, 8, 16>(delta, q, s, p),
+            (7, _) => self.update_fixed::<B, 16, 16>(delta, q, s, p),
+            (15, 6) => self.update_fixed::<B, 6, 32>(delta, q, s, p),
+            (15, 8) => self.update_fixed::<B, 8, 32>(delta, q, s, p),
+            (15, 16) => self.update_fixed::<B, 16, 32>(delta, q, s, p),
+            (15, _) => self.update_fixed::<B, 32, 32>(delta, q, s, p),
+            (31, 6 | 8 | 16) => self.update_fixed::<B, 16, 64>(delta, q, s, p),
+            (31, _) => self.update_fixed::<B, 64, 64>(delta, q, s, p),
+            (_, 6 | 8 | 16 | 32) => self.update_fixed::<B, 32, 128>(delta, q, s, p),
+            _ => self.update_fixed::<B, 128, 128>(delta, q, s, p),
         }
     }
 
@@ -198,65 +234,68 @@ impl DenseStep {
         y: &mut [[f64; B]],
         s: &[[f64; B]],
         p: &[[f64; B]],
-        live: [f64; B],
-        a2: f64,
         sparse: &[(usize, [f64; B])],
     ) {
         let n = self.n;
-        assert_eq!(y.len(), n + 2 * KD, "padded increment");
+        assert_eq!(y.len(), self.padded_len(), "padded increment");
         assert!(s.len() == n && p.len() == n, "lane vectors");
-        let mut prev = [0.0; B];
+        // Rows i − 1 and i − 2, kept in registers.
+        let mut prev = [[0.0; B]; 2];
         let zero = [0.0; B];
         let mut i = 0;
         for (r, f) in sparse.iter().chain(std::iter::once(&(n, zero))) {
             while i < *r {
-                prev = self.forward_row::<B, KD, W>(i, y, &s[i], &p[i], live, a2, &zero, prev);
+                prev = self.forward_row::<B, KD, W, false>(i, y, &s[i], &p[i], &zero, prev);
                 i += 1;
             }
             if *r < n {
-                prev = self.forward_row::<B, KD, W>(i, y, &s[i], &p[i], live, a2, f, prev);
+                prev = self.forward_row::<B, KD, W, true>(i, y, &s[i], &p[i], f, prev);
                 i += 1;
             }
         }
     }
 
-    /// Row `i` of the forward pass; `prev` is row `i − 1`'s result, kept in registers.
+    /// Row `i` of the forward pass; `prev` holds rows `i − 1` and `i − 2` (kept in
+    /// registers) and comes back shifted by one row.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn forward_row<const B: usize, const KD: usize, const W: usize>(
+    fn forward_row<const B: usize, const KD: usize, const W: usize, const EXTRA: bool>(
         &self,
         i: usize,
         y: &mut [[f64; B]],
         si: &[f64; B],
         pi: &[f64; B],
-        live: [f64; B],
-        a2: f64,
         extra: &[f64; B],
-        prev: [f64; B],
-    ) -> [f64; B] {
+        prev: [[f64; B]; 2],
+    ) -> [[f64; B]; 2] {
         let l: &[f64; W] = self.l[i * W..(i + 1) * W].try_into().expect("band row");
         let win: &[[f64; B]; KD] = y[i..i + KD].try_into().expect("band window");
-        // The terms that do not wait on row i − 1 first, in two accumulators; the
-        // recurrence is then one multiply-add per row.
+        // The rows older than i − 2 first, in two accumulators, off the critical path;
+        // rows i − 2 and i − 1 come last, from registers, so the recurrence from one row
+        // to the next is a single multiply-add.
         let mut far = [[0.0; B]; 2];
-        for k in 0..KD - 1 {
+        for k in 0..KD - 2 {
             for v in 0..B {
                 far[k % 2][v] = l[k].mul_add(win[k][v], far[k % 2][v]);
             }
         }
         let mut out = [0.0; B];
         for v in 0..B {
-            let b = live[v] * a2.mul_add(pi[v], -2.0 * si[v]) + extra[v];
+            let b = if EXTRA {
+                pi[v] + si[v] + extra[v]
+            } else {
+                pi[v] + si[v]
+            };
             let known = b.mul_add(l[KD], -(far[0][v] + far[1][v]));
-            out[v] = (-l[KD - 1]).mul_add(prev[v], known);
+            let known = (-l[KD - 2]).mul_add(prev[1][v], known);
+            out[v] = (-l[KD - 1]).mul_add(prev[0][v], known);
         }
         y[i + KD] = out;
-        out
+        [out, prev[0]]
     }
 
     fn backward_fixed<const B: usize, const KD: usize, const W: usize>(&self, y: &mut [[f64; B]]) {
         let n = self.n;
-        assert_eq!(y.len(), n + 2 * KD, "padded increment");
+        assert_eq!(y.len(), self.padded_len(), "padded increment");
         // pending[k]: row i − k's value minus the terms of the rows already finished.
         let mut pending = [[0.0; B]; KD];
         for (k, pk) in pending.iter_mut().enumerate() {
@@ -283,42 +322,47 @@ impl DenseStep {
         }
     }
 
-    fn update_fixed<const B: usize, const NZ: usize>(
+    fn update_fixed<const B: usize, const NZ: usize, const WIN: usize>(
         &self,
         delta: &[[f64; B]],
         q: &mut [[f64; B]],
         s: &mut [[f64; B]],
         p: &mut [[f64; B]],
-        live: [f64; B],
-        c: StepCoefficients,
     ) {
         let (n, kd) = (self.n, self.kd);
-        assert_eq!(delta.len(), n + 2 * kd, "padded increment");
+        assert_eq!(delta.len(), self.padded_len(), "padded increment");
         assert!(q.len() == n && s.len() == n && p.len() == n, "lane vectors");
-        for i in 0..n {
-            let id = self.mass_index[i] as usize;
+        assert!(WIN.is_power_of_two() && WIN > 2 * kd, "mass window");
+        let (cb, cm, cp) = (self.cb, self.cm, self.cp);
+        let rows = self
+            .mass_index
+            .iter()
+            .zip(delta.windows(WIN))
+            .zip(q.iter_mut().zip(s.iter_mut().zip(p.iter_mut())));
+        for ((&id, win), (qi, (si, pi))) in rows {
+            let id = id as usize;
             let cols: &[u8; NZ] = self.mass_cols[id * NZ..(id + 1) * NZ]
                 .try_into()
                 .expect("mass row");
             let vals: &[f64; NZ] = self.mass_vals[id * NZ..(id + 1) * NZ]
                 .try_into()
                 .expect("mass row");
-            let win = &delta[i..i + 2 * kd + 1];
+            let win: &[[f64; B]; WIN] = win.try_into().expect("mass window");
             let mut acc = [[0.0; B]; 2];
             for k in 0..NZ {
-                let x = &win[cols[k] as usize];
+                // The mask keeps the index inside the window without a bounds check.
+                let x = &win[cols[k] as usize & (WIN - 1)];
                 for v in 0..B {
                     acc[k % 2][v] = vals[k].mul_add(x[v], acc[k % 2][v]);
                 }
             }
             let d = win[kd];
-            let (qi, si, pi) = (&mut q[i], &mut s[i], &mut p[i]);
             for v in 0..B {
                 let md = acc[0][v] + acc[1][v];
-                let b = live[v] * c.a2.mul_add(pi[v], -2.0 * si[v]);
+                let b = pi[v] + si[v];
                 qi[v] += d[v];
-                si[v] = (-c.am).mul_add(md, b).mul_add(c.inv_b, si[v]);
-                pi[v] = c.two_dt.mul_add(md, -pi[v]);
+                si[v] = cm.mul_add(md, cb.mul_add(b, si[v]));
+                pi[v] = cp.mul_add(md, -pi[v]);
             }
         }
     }
@@ -339,8 +383,16 @@ mod tests {
         a
     }
 
+    const COEF: StepCoefficients = StepCoefficients {
+        a2: 3.0,
+        am: 0.7,
+        inv_b: 0.5,
+        two_dt: 1.5,
+    };
+
     /// Each pass against the matrices it stands for, lane by lane, for several
-    /// bandwidths (padded and not) and with sparse forces.
+    /// bandwidths (padded and not) and with sparse forces; the update against the
+    /// unscaled state it stands for (`s' = −ŝ/2`, `p = p̂·Δt/4`).
     #[test]
     fn passes_match_the_matrices() {
         for kd in [1, 7, 9] {
@@ -348,29 +400,21 @@ mod tests {
             let kint = test_matrix(n, kd, 0);
             let mass = test_matrix(n, kd, 1);
             let factor = kint.cholesky().unwrap();
-            let step = DenseStep::new(&factor, &mass).unwrap();
+            let c = COEF;
+            let step = DenseStep::new(&factor, &mass, c).unwrap();
             let pad = step.pad();
-            let c = StepCoefficients {
-                a2: 3.0,
-                am: 0.7,
-                inv_b: 0.5,
-                two_dt: 1.5,
-            };
             let lane = |f: fn(f64) -> f64, shift: f64| -> Vec<[f64; 2]> {
                 (0..n)
                     .map(|i| [f(i as f64 * 0.3 + shift), f(i as f64 * 0.7 - shift)])
                     .collect()
             };
             let (s, p) = (lane(f64::sin, 0.1), lane(f64::cos, 0.4));
-            let live = [1.0, 0.0];
             let sparse = vec![(0, [1.0, 2.0]), (33, [-3.0, 0.5]), (n - 1, [0.25, 4.0])];
-            let mut y = vec![[0.0; 2]; n + 2 * pad];
-            step.forward(&mut y, &s, &p, live, c, &sparse);
+            let mut y = vec![[0.0; 2]; step.padded_len()];
+            step.forward(&mut y, &s, &p, &sparse);
             step.backward(&mut y);
             for v in 0..2 {
-                let mut b: Vec<f64> = (0..n)
-                    .map(|i| live[v] * (c.a2 * p[i][v] - 2.0 * s[i][v]))
-                    .collect();
+                let mut b: Vec<f64> = (0..n).map(|i| p[i][v] + s[i][v]).collect();
                 for (r, f) in &sparse {
                     b[*r] += f[v];
                 }
@@ -381,19 +425,27 @@ mod tests {
             }
             assert!(y[..pad].iter().chain(&y[n + pad..]).all(|r| r == &[0.0; 2]));
             let (mut q, mut s2, mut p2) = (lane(f64::cos, 1.0), s.clone(), p.clone());
-            step.update(&y, &mut q, &mut s2, &mut p2, live, c);
+            step.update(&y, &mut q, &mut s2, &mut p2);
             for v in 0..2 {
                 let x: Vec<f64> = (0..n).map(|i| y[i + pad][v]).collect();
                 let md = mass.mul_vec(&x);
                 let q0 = lane(f64::cos, 1.0);
                 for i in 0..n {
-                    let b = live[v] * (c.a2 * p[i][v] - 2.0 * s[i][v]);
+                    let b = p[i][v] + s[i][v];
                     assert!((q[i][v] - q0[i][v] - x[i]).abs() < 1e-15);
-                    let s_want = s[i][v] + (b - c.am * md[i]) * c.inv_b;
+                    let s_old = -0.5 * s[i][v];
+                    let s_new = s_old + (b - c.am * md[i]) * c.inv_b;
+                    let s_want = DenseStep::scaled_stiffness_term(s_new);
                     assert!((s2[i][v] - s_want).abs() < 1e-12, "kd {kd}: s row {i}");
-                    assert!((p2[i][v] - (c.two_dt * md[i] - p[i][v])).abs() < 1e-12);
+                    let p_new = c.two_dt * md[i] - p[i][v] / c.a2;
+                    assert!(
+                        (p2[i][v] - c.a2 * p_new).abs() < 1e-12,
+                        "kd {kd}: p row {i}"
+                    );
                 }
             }
+            // A force's share in ŝ is that of f/B in s'.
+            assert_eq!(step.force_share(3.0), -2.0 * 3.0 * c.inv_b);
         }
     }
 
@@ -406,7 +458,7 @@ mod tests {
                 m.add(i, i - d, 1.0);
             }
         }
-        let step = DenseStep::new(&m.cholesky().unwrap(), &m).unwrap();
+        let step = DenseStep::new(&m.cholesky().unwrap(), &m, COEF).unwrap();
         // Two rows at each end differ (the band is cut there); the interior repeats.
         assert_eq!(step.distinct_mass_rows(), 5);
     }
