@@ -214,18 +214,29 @@ impl DenseStep {
         p: &mut [[f64; B]],
     ) {
         // The mass window is 2·kd + 1 rows rounded up to a power of two.
-        match (self.kd, self.nz) {
-            (7, 6) => self.update_fixed::<B, 6, 16>(delta, q, s, p),
-            (7, 8) => self.update_fixed::<B, 8, 16>(delta, q, s, p),
-            (7, _) => self.update_fixed::<B, 16, 16>(delta, q, s, p),
-            (15, 6) => self.update_fixed::<B, 6, 32>(delta, q, s, p),
-            (15, 8) => self.update_fixed::<B, 8, 32>(delta, q, s, p),
-            (15, 16) => self.update_fixed::<B, 16, 32>(delta, q, s, p),
-            (15, _) => self.update_fixed::<B, 32, 32>(delta, q, s, p),
-            (31, 6 | 8 | 16) => self.update_fixed::<B, 16, 64>(delta, q, s, p),
-            (31, _) => self.update_fixed::<B, 64, 64>(delta, q, s, p),
-            (_, 6 | 8 | 16 | 32) => self.update_fixed::<B, 32, 128>(delta, q, s, p),
-            _ => self.update_fixed::<B, 128, 128>(delta, q, s, p),
+        match self.kd {
+            7 => self.update_window::<B, 16>(delta, q, s, p),
+            15 => self.update_window::<B, 32>(delta, q, s, p),
+            31 => self.update_window::<B, 64>(delta, q, s, p),
+            _ => self.update_window::<B, 128>(delta, q, s, p),
+        }
+    }
+
+    /// [`Self::update`] for a window of `WIN` rows, with the stored slots per mass row.
+    fn update_window<const B: usize, const WIN: usize>(
+        &self,
+        delta: &[[f64; B]],
+        q: &mut [[f64; B]],
+        s: &mut [[f64; B]],
+        p: &mut [[f64; B]],
+    ) {
+        match self.nz {
+            6 => self.update_fixed::<B, 6, WIN>(delta, q, s, p),
+            8 => self.update_fixed::<B, 8, WIN>(delta, q, s, p),
+            16 => self.update_fixed::<B, 16, WIN>(delta, q, s, p),
+            32 => self.update_fixed::<B, 32, WIN>(delta, q, s, p),
+            64 => self.update_fixed::<B, 64, WIN>(delta, q, s, p),
+            _ => self.update_fixed::<B, 128, WIN>(delta, q, s, p),
         }
     }
 
@@ -333,6 +344,7 @@ impl DenseStep {
         assert_eq!(delta.len(), self.padded_len(), "padded increment");
         assert!(q.len() == n && s.len() == n && p.len() == n, "lane vectors");
         assert!(WIN.is_power_of_two() && WIN > 2 * kd, "mass window");
+        assert_eq!(NZ, self.nz, "mass slots");
         let (cb, cm, cp) = (self.cb, self.cm, self.cp);
         let rows = self
             .mass_index
@@ -395,10 +407,12 @@ mod tests {
     /// unscaled state it stands for (`s' = −ŝ/2`, `p = p̂·Δt/4`).
     #[test]
     fn passes_match_the_matrices() {
-        for kd in [1, 7, 9] {
-            let n = 70;
+        // (bandwidth of K_int, bandwidth of M): each padded bandwidth, with a mass row
+        // stored in fewer slots than the window (as for the line's sparse mass rows).
+        for (kd, mkd) in [(1, 1), (7, 7), (9, 9), (20, 2), (40, 2), (40, 25)] {
+            let n = 100;
             let kint = test_matrix(n, kd, 0);
-            let mass = test_matrix(n, kd, 1);
+            let mass = test_matrix(n, mkd, 1);
             let factor = kint.cholesky().unwrap();
             let c = COEF;
             let step = DenseStep::new(&factor, &mass, c).unwrap();
