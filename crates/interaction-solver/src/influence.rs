@@ -95,6 +95,15 @@ impl Influence {
         }
     }
 
+    /// Rows `[lo, hi)` covered by the columns of `dofs` (each computed first); `lo ≥ hi`
+    /// when `dofs` is empty.
+    pub fn span(&self, dofs: impl IntoIterator<Item = usize>) -> (usize, usize) {
+        dofs.into_iter().fold((usize::MAX, 0), |(lo, hi), d| {
+            let col = self.column(d);
+            (lo.min(col.start), hi.max(col.start + col.values.len()))
+        })
+    }
+
     /// Column `i` (call [`Self::ensure`] first).
     pub fn column(&self, i: usize) -> &Column {
         self.columns[i]

@@ -320,13 +320,7 @@ impl<'s> Simulation<'s> {
                 }
                 // Σ f·u* gathered over the union of the columns' windows first (unit
                 // stride), then added to the lane once.
-                let (lo, hi) = lane
-                    .f_prev
-                    .iter()
-                    .fold((usize::MAX, 0), |(lo, hi), &(d, _)| {
-                        let col = self.influence.column(d);
-                        (lo.min(col.start), hi.max(col.start + col.values.len()))
-                    });
+                let (lo, hi) = self.influence.span(lane.f_prev.iter().map(|&(d, _)| d));
                 if lo < hi {
                     correction.clear();
                     correction.resize(hi - lo, 0.0);
@@ -523,10 +517,7 @@ impl<'s> Simulation<'s> {
     /// Rows `[lo, hi)` where a source's influence columns are stored.
     fn window(&self, src: Source, contacts: &[(f64, f64, ContactNow)]) -> (usize, usize) {
         let (dofs, _, count) = self.points(src, contacts);
-        dofs[..count].iter().fold((usize::MAX, 0), |(lo, hi), &d| {
-            let col = self.influence.column(d);
-            (lo.min(col.start), hi.max(col.start + col.values.len()))
-        })
+        self.influence.span(dofs[..count].iter().copied())
     }
 
     /// Response of the catenary at `at` (contact displacement or dropper elongation) to a
