@@ -67,6 +67,10 @@ pub struct RunStats {
     pub max_iterations: usize,
     /// Influence columns computed.
     pub columns: usize,
+    /// Catenary rows the dense passes covered, all steps together (at most steps × DoFs):
+    /// rows at rest beyond both ends of the moving part are left out
+    /// ([`crate::IntegrationParameters::rest_tolerance`]).
+    pub rows_updated: usize,
 }
 
 /// The catenary's energy balance, one value per step (J), when

@@ -19,6 +19,13 @@ pub struct IntegrationParameters {
     pub max_iterations: usize,
     /// Influence columns are kept where they exceed this fraction of their peak.
     pub influence_tolerance: f64,
+    /// A row of the catenary is at rest when its scaled state (`ŝ`, `p̂`, both forces) is
+    /// at most this (N) in every run of a batch; rows at rest beyond both ends of the moving
+    /// part are left out of the step's passes (N, ≥ 0). The default, 1e-20 N, is ten orders
+    /// of magnitude below the rounding noise of the wire's static forces, so leaving them
+    /// out changes nothing measurable, while the line ahead of the wave front costs
+    /// nothing; 0 keeps only exact zeros out.
+    pub rest_tolerance: f64,
     /// Record the catenary's energy balance every step ([`crate::EnergyTrace`]); costs
     /// about four banded products per step, so off by default.
     pub record_energy: bool,
@@ -31,6 +38,7 @@ impl Default for IntegrationParameters {
             contact_stiffness: 3.0e6,
             max_iterations: 50,
             influence_tolerance: 1e-16,
+            rest_tolerance: 1e-20,
             record_energy: false,
         }
     }
@@ -42,6 +50,7 @@ impl IntegrationParameters {
         check_min("dt", self.dt, 0.0, false)?;
         check_min("contact_stiffness", self.contact_stiffness, 0.0, false)?;
         check_min("influence_tolerance", self.influence_tolerance, 0.0, false)?;
+        check_min("rest_tolerance", self.rest_tolerance, 0.0, true)?;
         if self.max_iterations == 0 {
             return Err(SolverError::InvalidParameter {
                 field: "max_iterations".into(),

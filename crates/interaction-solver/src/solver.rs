@@ -13,6 +13,8 @@
 //! ([`crate::influence`]); the forces come from a small system over the active contacts
 //! and slack droppers, iterated until the active set is consistent.
 
+use std::ops::Range;
+
 use nalgebra::{DMatrix, DVector};
 use panhead_ocl_model::banded::BandedCholesky;
 
@@ -182,15 +184,30 @@ impl<'s> Simulation<'s> {
         let mut q = vec![[0.0; B]; n];
         let mut s = vec![[0.0; B]; n];
         let mut pm = vec![[0.0; B]; n];
-        // s' = K·q − f_const.
+        // s' = K·q − f_const. A run starts at rest in the static equilibrium of its initial
+        // forces f_0 (K·q_0 = f_const + f_0, solved by the setup), so s' is formed from f_0
+        // itself: that leaves out the solve's rounding residue, which would otherwise keep
+        // the whole line from being at rest.
         for (l, lane) in lanes.iter_mut().enumerate() {
             let q0 = std::mem::take(&mut lane.q0);
-            let s0 = self.structure.stiffness().mul_vec(&q0);
             for i in 0..n {
                 q[i][l] = q0[i];
-                s[i][l] = DenseStep::scaled_stiffness_term(s0[i] - self.f_const[i]);
+            }
+            for &(d, f) in &lane.f_prev {
+                s[d][l] += DenseStep::scaled_stiffness_term(f);
             }
         }
+        // Rows outside `moving` are at rest in every lane (ŝ = p̂ = 0); a step's solve
+        // reaches `reach` rows beyond its right-hand side (where K_int⁻¹'s columns fall
+        // below the influence tolerance), and `touched` holds the rows of the increment
+        // that may be nonzero.
+        let rest = p.rest_tolerance;
+        let reach = self.influence.half_width().max(self.dense.pad());
+        let mut moving = lanes
+            .iter()
+            .flat_map(|lane| lane.f_prev.iter().map(|&(d, _)| d))
+            .fold(n..0, |r, d| r.start.min(d)..r.end.max(d + 1));
+        let mut touched = 0..0;
         // The increment, padded at both ends for the band kernels: row i at i + pad.
         let pad = self.dense.pad();
         let mut delta = vec![[0.0; B]; self.dense.padded_len()];
@@ -244,8 +261,25 @@ impl<'s> Simulation<'s> {
                     .filter(|(_, lane)| step < lane.steps)
                     .flat_map(|(l, lane)| lane.f_prev.iter().map(move |&(d, f)| (d, l, f))),
             );
-            self.dense.forward(&mut delta, &s, &pm, &sparse);
-            self.dense.backward(&mut delta);
+            // The solve covers the moving rows and the known forces, plus its reach.
+            let loaded = sparse
+                .iter()
+                .map(|&(r, _)| r)
+                .fold(moving.clone(), |m, r| m.start.min(r)..m.end.max(r + 1));
+            let solve = if loaded.is_empty() {
+                0..0
+            } else {
+                loaded.start.saturating_sub(reach)..(loaded.end + reach).min(n)
+            };
+            for r in (touched.start..solve.start.max(touched.start))
+                .chain(solve.end.min(touched.end).max(touched.start)..touched.end)
+            {
+                delta[r + pad] = [0.0; B];
+            }
+            touched = solve.clone();
+            self.dense
+                .forward(&mut delta, &s, &pm, &sparse, solve.clone());
+            self.dense.backward(&mut delta, solve);
             // Every dropper's known elongation e_n + δ_kn[top] − δ_kn[bottom], all lanes at
             // once (a row holds them all).
             elong.clear();
@@ -334,6 +368,11 @@ impl<'s> Simulation<'s> {
                     for (d, c) in delta[lo + pad..hi + pad].iter_mut().zip(&correction) {
                         d[l] += c;
                     }
+                    touched = if touched.is_empty() {
+                        lo..hi
+                    } else {
+                        touched.start.min(lo)..touched.end.max(hi)
+                    };
                 }
                 // Pantographs.
                 for (k, st) in lane.pstate.iter_mut().enumerate() {
@@ -354,7 +393,11 @@ impl<'s> Simulation<'s> {
             // right-hand side (its dense part formed again from the old s' and p), then
             // q += δ, s' += K·δ, p = (2/Δt)·M·δ − p (held scaled, see `step`); the sparse
             // forces' share of K·δ, (f_n + f_{n+1})/B, is added at their rows.
-            self.dense.update(&delta, &mut q, &mut s, &mut pm);
+            self.dense
+                .update(&delta, &mut q, &mut s, &mut pm, touched.clone());
+            for lane in lanes.iter_mut().filter(|lane| step < lane.steps) {
+                lane.out.stats.rows_updated += touched.len();
+            }
             for (l, lane) in lanes.iter().enumerate() {
                 if step < lane.steps {
                     for &(d, f) in lane.f_prev.iter().chain(&lane.f_old) {
@@ -362,6 +405,7 @@ impl<'s> Simulation<'s> {
                     }
                 }
             }
+            moving = at_rest_trimmed(&mut s, &mut pm, touched.clone(), rest);
             for (d, dr) in self.droppers.iter().enumerate() {
                 let e1 = dropper_elong(&q, dr);
                 for l in 0..B {
@@ -712,6 +756,27 @@ impl<'s> Simulation<'s> {
 
 /// Sums `(row, lane, force)` entries into one `(row, forces of every lane)` entry per row,
 /// sorted by row, in `out`.
+/// The rows of `range` between its first and last row not at rest (some lane's `ŝ` or `p̂`
+/// above `rest` in magnitude); the rows at rest outside those are set exactly to rest.
+fn at_rest_trimmed<const B: usize>(
+    s: &mut [[f64; B]],
+    p: &mut [[f64; B]],
+    range: Range<usize>,
+    rest: f64,
+) -> Range<usize> {
+    let moves = |i: usize| (0..B).any(|l| s[i][l].abs() > rest || p[i][l].abs() > rest);
+    let lo = range.clone().find(|&i| moves(i)).unwrap_or(range.end);
+    let hi = (lo..range.end)
+        .rev()
+        .find(|&i| moves(i))
+        .map_or(lo, |i| i + 1);
+    for i in (range.start..lo).chain(hi..range.end) {
+        s[i] = [0.0; B];
+        p[i] = [0.0; B];
+    }
+    lo..hi
+}
+
 fn merge_sparse<const B: usize>(
     out: &mut Vec<(usize, [f64; B])>,
     entries: impl Iterator<Item = (usize, usize, f64)>,

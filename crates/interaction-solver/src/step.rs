@@ -25,6 +25,7 @@
 //! nonzeros each). The bandwidth is fixed at compile time, padded up to 7, 15, 31 or 63.
 
 use std::collections::HashMap;
+use std::ops::Range;
 
 use panhead_ocl_model::banded::{BandedCholesky, SymBanded};
 
@@ -175,50 +176,55 @@ impl DenseStep {
         self.mass_vals.len() / self.nz
     }
 
-    /// Forward pass: `y ← L⁻¹·b`, `b = p̂ + ŝ` plus the sparse forces `sparse` (sorted
-    /// by row, one entry per row). `y` is padded as [`Self::padded_len`] says, the padding
-    /// left zero.
+    /// Forward pass over `rows`: `y ← L⁻¹·b`, `b = p̂ + ŝ` plus the sparse forces
+    /// `sparse` (sorted by row, one entry per row, all in `rows`). `y` is padded as
+    /// [`Self::padded_len`] says and zero outside `rows`, so that the solve is that of a
+    /// right-hand side zero before `rows`; rows outside are neither read nor written.
     pub fn forward<const B: usize>(
         &self,
         y: &mut [[f64; B]],
         s: &[[f64; B]],
         p: &[[f64; B]],
         sparse: &[(usize, [f64; B])],
+        rows: Range<usize>,
     ) {
         match self.kd {
-            7 => self.forward_fixed::<B, 7, 8>(y, s, p, sparse),
-            15 => self.forward_fixed::<B, 15, 16>(y, s, p, sparse),
-            31 => self.forward_fixed::<B, 31, 32>(y, s, p, sparse),
-            _ => self.forward_fixed::<B, 63, 64>(y, s, p, sparse),
+            7 => self.forward_fixed::<B, 7, 8>(y, s, p, sparse, rows),
+            15 => self.forward_fixed::<B, 15, 16>(y, s, p, sparse, rows),
+            31 => self.forward_fixed::<B, 31, 32>(y, s, p, sparse, rows),
+            _ => self.forward_fixed::<B, 63, 64>(y, s, p, sparse, rows),
         }
     }
 
-    /// Backward pass: `y ← L⁻ᵀ·y` (padded as for [`Self::forward`]).
-    pub fn backward<const B: usize>(&self, y: &mut [[f64; B]]) {
+    /// Backward pass over `rows`: `y ← L⁻ᵀ·y` with `y` taken as zero after `rows` (padded
+    /// and zero outside `rows`, as for [`Self::forward`]); rows before `rows` are left
+    /// zero.
+    pub fn backward<const B: usize>(&self, y: &mut [[f64; B]], rows: Range<usize>) {
         match self.kd {
-            7 => self.backward_fixed::<B, 7, 8>(y),
-            15 => self.backward_fixed::<B, 15, 16>(y),
-            31 => self.backward_fixed::<B, 31, 32>(y),
-            _ => self.backward_fixed::<B, 63, 64>(y),
+            7 => self.backward_fixed::<B, 7, 8>(y, rows),
+            15 => self.backward_fixed::<B, 15, 16>(y, rows),
+            31 => self.backward_fixed::<B, 31, 32>(y, rows),
+            _ => self.backward_fixed::<B, 63, 64>(y, rows),
         }
     }
 
-    /// Update pass: `q += δ`, `ŝ += −(2/B)·(b − A·M·δ)`, `p̂ = (8/Δt²)·M·δ − p̂`, with
-    /// `b = p̂ + ŝ` the dense part of the right-hand side (the caller adds the sparse
-    /// forces' share to `ŝ`).
+    /// Update pass over `rows`: `q += δ`, `ŝ += −(2/B)·(b − A·M·δ)`,
+    /// `p̂ = (8/Δt²)·M·δ − p̂`, with `b = p̂ + ŝ` the dense part of the right-hand side
+    /// (the caller adds the sparse forces' share to `ŝ`). `δ` is zero outside `rows`.
     pub fn update<const B: usize>(
         &self,
         delta: &[[f64; B]],
         q: &mut [[f64; B]],
         s: &mut [[f64; B]],
         p: &mut [[f64; B]],
+        rows: Range<usize>,
     ) {
         // The mass window is 2·kd + 1 rows rounded up to a power of two.
         match self.kd {
-            7 => self.update_window::<B, 16>(delta, q, s, p),
-            15 => self.update_window::<B, 32>(delta, q, s, p),
-            31 => self.update_window::<B, 64>(delta, q, s, p),
-            _ => self.update_window::<B, 128>(delta, q, s, p),
+            7 => self.update_window::<B, 16>(delta, q, s, p, rows),
+            15 => self.update_window::<B, 32>(delta, q, s, p, rows),
+            31 => self.update_window::<B, 64>(delta, q, s, p, rows),
+            _ => self.update_window::<B, 128>(delta, q, s, p, rows),
         }
     }
 
@@ -229,14 +235,15 @@ impl DenseStep {
         q: &mut [[f64; B]],
         s: &mut [[f64; B]],
         p: &mut [[f64; B]],
+        rows: Range<usize>,
     ) {
         match self.nz {
-            6 => self.update_fixed::<B, 6, WIN>(delta, q, s, p),
-            8 => self.update_fixed::<B, 8, WIN>(delta, q, s, p),
-            16 => self.update_fixed::<B, 16, WIN>(delta, q, s, p),
-            32 => self.update_fixed::<B, 32, WIN>(delta, q, s, p),
-            64 => self.update_fixed::<B, 64, WIN>(delta, q, s, p),
-            _ => self.update_fixed::<B, 128, WIN>(delta, q, s, p),
+            6 => self.update_fixed::<B, 6, WIN>(delta, q, s, p, rows),
+            8 => self.update_fixed::<B, 8, WIN>(delta, q, s, p, rows),
+            16 => self.update_fixed::<B, 16, WIN>(delta, q, s, p, rows),
+            32 => self.update_fixed::<B, 32, WIN>(delta, q, s, p, rows),
+            64 => self.update_fixed::<B, 64, WIN>(delta, q, s, p, rows),
+            _ => self.update_fixed::<B, 128, WIN>(delta, q, s, p, rows),
         }
     }
 
@@ -246,20 +253,26 @@ impl DenseStep {
         s: &[[f64; B]],
         p: &[[f64; B]],
         sparse: &[(usize, [f64; B])],
+        rows: Range<usize>,
     ) {
         let n = self.n;
         assert_eq!(y.len(), self.padded_len(), "padded increment");
         assert!(s.len() == n && p.len() == n, "lane vectors");
-        // Rows i − 1 and i − 2, kept in registers.
+        assert!(rows.end <= n, "rows");
+        assert!(
+            sparse.iter().all(|(r, _)| rows.contains(r)),
+            "sparse forces inside the rows"
+        );
+        // Rows i − 1 and i − 2 (zero before `rows`), kept in registers.
         let mut prev = [[0.0; B]; 2];
         let zero = [0.0; B];
-        let mut i = 0;
-        for (r, f) in sparse.iter().chain(std::iter::once(&(n, zero))) {
+        let mut i = rows.start;
+        for (r, f) in sparse.iter().chain(std::iter::once(&(rows.end, zero))) {
             while i < *r {
                 prev = self.forward_row::<B, KD, W, false>(i, y, &s[i], &p[i], &zero, prev);
                 i += 1;
             }
-            if *r < n {
+            if *r < rows.end {
                 prev = self.forward_row::<B, KD, W, true>(i, y, &s[i], &p[i], f, prev);
                 i += 1;
             }
@@ -304,15 +317,23 @@ impl DenseStep {
         [out, prev[0]]
     }
 
-    fn backward_fixed<const B: usize, const KD: usize, const W: usize>(&self, y: &mut [[f64; B]]) {
-        let n = self.n;
+    fn backward_fixed<const B: usize, const KD: usize, const W: usize>(
+        &self,
+        y: &mut [[f64; B]],
+        rows: Range<usize>,
+    ) {
         assert_eq!(y.len(), self.padded_len(), "padded increment");
-        // pending[k]: row i − k's value minus the terms of the rows already finished.
+        assert!(rows.end <= self.n, "rows");
+        if rows.is_empty() {
+            return;
+        }
+        // pending[k]: row i − k's value minus the terms of the rows already finished (rows
+        // before `rows` read as the zeros they hold).
         let mut pending = [[0.0; B]; KD];
         for (k, pk) in pending.iter_mut().enumerate() {
-            *pk = y[n - 1 - k + KD];
+            *pk = y[rows.end - 1 - k + KD];
         }
-        for i in (0..n).rev() {
+        for i in rows.rev() {
             let l: &[f64; W] = self.l[i * W..(i + 1) * W].try_into().expect("band row");
             let z = pending[0];
             let mut x = [0.0; B];
@@ -339,18 +360,24 @@ impl DenseStep {
         q: &mut [[f64; B]],
         s: &mut [[f64; B]],
         p: &mut [[f64; B]],
+        rows: Range<usize>,
     ) {
         let (n, kd) = (self.n, self.kd);
         assert_eq!(delta.len(), self.padded_len(), "padded increment");
         assert!(q.len() == n && s.len() == n && p.len() == n, "lane vectors");
         assert!(WIN.is_power_of_two() && WIN > 2 * kd, "mass window");
         assert_eq!(NZ, self.nz, "mass slots");
+        assert!(rows.end <= n, "rows");
         let (cb, cm, cp) = (self.cb, self.cm, self.cp);
-        let rows = self
-            .mass_index
+        let r = rows.clone();
+        let rows = self.mass_index[r.clone()]
             .iter()
-            .zip(delta.windows(WIN))
-            .zip(q.iter_mut().zip(s.iter_mut().zip(p.iter_mut())));
+            .zip(delta[r.start..].windows(WIN))
+            .zip(
+                q[r.clone()]
+                    .iter_mut()
+                    .zip(s[r.clone()].iter_mut().zip(p[r].iter_mut())),
+            );
         for ((&id, win), (qi, (si, pi))) in rows {
             let id = id as usize;
             let cols: &[u8; NZ] = self.mass_cols[id * NZ..(id + 1) * NZ]
@@ -425,8 +452,8 @@ mod tests {
             let (s, p) = (lane(f64::sin, 0.1), lane(f64::cos, 0.4));
             let sparse = vec![(0, [1.0, 2.0]), (33, [-3.0, 0.5]), (n - 1, [0.25, 4.0])];
             let mut y = vec![[0.0; 2]; step.padded_len()];
-            step.forward(&mut y, &s, &p, &sparse);
-            step.backward(&mut y);
+            step.forward(&mut y, &s, &p, &sparse, 0..n);
+            step.backward(&mut y, 0..n);
             for v in 0..2 {
                 let mut b: Vec<f64> = (0..n).map(|i| p[i][v] + s[i][v]).collect();
                 for (r, f) in &sparse {
@@ -439,7 +466,7 @@ mod tests {
             }
             assert!(y[..pad].iter().chain(&y[n + pad..]).all(|r| r == &[0.0; 2]));
             let (mut q, mut s2, mut p2) = (lane(f64::cos, 1.0), s.clone(), p.clone());
-            step.update(&y, &mut q, &mut s2, &mut p2);
+            step.update(&y, &mut q, &mut s2, &mut p2, 0..n);
             for v in 0..2 {
                 let x: Vec<f64> = (0..n).map(|i| y[i + pad][v]).collect();
                 let md = mass.mul_vec(&x);
@@ -460,6 +487,61 @@ mod tests {
             }
             // A force's share in ŝ is that of f/B in s'.
             assert_eq!(step.force_share(3.0), -2.0 * 3.0 * c.inv_b);
+        }
+    }
+
+    /// Passes over a part of the rows: a right-hand side that is zero outside rows
+    /// 120..140, solved over 120 − w..140 + w, matches the full solve there (the rest of
+    /// the solution decays below 1e-13 of its peak within w rows), and leaves every other
+    /// row untouched; the update over a part changes that part only.
+    #[test]
+    fn passes_over_part_of_the_rows() {
+        let n = 300;
+        let kint = test_matrix(n, 7, 0);
+        let mass = test_matrix(n, 7, 1);
+        let step = DenseStep::new(&kint.cholesky().unwrap(), &mass, COEF).unwrap();
+        let pad = step.pad();
+        let lane = |i: usize, v: usize| {
+            if (120..140).contains(&i) {
+                ((i * (v + 1)) as f64 * 0.37).sin()
+            } else {
+                0.0
+            }
+        };
+        let s: Vec<[f64; 2]> = (0..n).map(|i| [lane(i, 0), lane(i, 1)]).collect();
+        let p = vec![[0.0; 2]; n];
+        let sparse = vec![(125, [1.0, -2.0])];
+        let mut full = vec![[0.0; 2]; step.padded_len()];
+        step.forward(&mut full, &s, &p, &sparse, 0..n);
+        step.backward(&mut full, 0..n);
+        let w = 80;
+        let rows = 120 - w..140 + w;
+        let mut part = vec![[0.0; 2]; step.padded_len()];
+        step.forward(&mut part, &s, &p, &sparse, rows.clone());
+        step.backward(&mut part, rows.clone());
+        let peak = full.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
+        for i in 0..n {
+            for v in 0..2 {
+                let (a, b) = (part[i + pad][v], full[i + pad][v]);
+                if rows.contains(&i) {
+                    assert!((a - b).abs() < 1e-13 * peak, "row {i}: {a} vs {b}");
+                } else {
+                    assert_eq!(a, 0.0, "row {i} outside the rows");
+                }
+            }
+        }
+        // The update over the rows equals the full update there, the rest untouched.
+        let q0 = vec![[1.0, 2.0]; n];
+        let (mut qa, mut sa, mut pa) = (q0.clone(), s.clone(), p.clone());
+        let (mut qb, mut sb, mut pb) = (q0.clone(), s.clone(), p.clone());
+        step.update(&part, &mut qa, &mut sa, &mut pa, 0..n);
+        step.update(&part, &mut qb, &mut sb, &mut pb, rows.clone());
+        for i in 0..n {
+            if rows.contains(&i) {
+                assert_eq!((qa[i], sa[i], pa[i]), (qb[i], sb[i], pb[i]), "row {i}");
+            } else {
+                assert_eq!((qb[i], sb[i], pb[i]), (q0[i], s[i], p[i]), "row {i}");
+            }
         }
     }
 

@@ -59,6 +59,9 @@ struct Bench {
     batch_runs: usize,
     steps: usize,
     dofs: usize,
+    /// Share of the catenary's rows the dense passes covered, over the single run's steps
+    /// (the rows at rest ahead of the wave front are left out).
+    rows_in_passes: f64,
 }
 
 fn peak_rss_mb() -> f64 {
@@ -118,6 +121,7 @@ pub fn run_bench(json: bool) -> Result<bool, CliError> {
         batch_runs: LANES,
         steps,
         dofs: cat.dofs(),
+        rows_in_passes: out.stats.rows_updated as f64 / (steps * cat.dofs()).max(1) as f64,
     };
     if json {
         println!("{}", serde_json::to_string_pretty(&b)?);
@@ -135,6 +139,10 @@ pub fn run_bench(json: bool) -> Result<bool, CliError> {
         println!(
             "batch of {} runs sharing the factorization: {:.1} µs per step and run, real-time factor {:.2} (one core)",
             b.batch_runs, b.us_per_step, b.real_time_factor
+        );
+        println!(
+            "the passes covered {:.0} % of the rows (the line ahead of the wave front is at rest)",
+            100.0 * b.rows_in_passes
         );
         println!("peak memory: {:.0} MB", b.peak_rss_mb);
     }
