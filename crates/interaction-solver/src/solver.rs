@@ -754,8 +754,6 @@ impl<'s> Simulation<'s> {
     }
 }
 
-/// Sums `(row, lane, force)` entries into one `(row, forces of every lane)` entry per row,
-/// sorted by row, in `out`.
 /// The rows of `range` between its first and last row not at rest (some lane's `ŝ` or `p̂`
 /// above `rest` in magnitude); the rows at rest outside those are set exactly to rest.
 fn at_rest_trimmed<const B: usize>(
@@ -777,6 +775,8 @@ fn at_rest_trimmed<const B: usize>(
     lo..hi
 }
 
+/// Sums `(row, lane, force)` entries into one `(row, forces of every lane)` entry per row,
+/// sorted by row, in `out`.
 fn merge_sparse<const B: usize>(
     out: &mut Vec<(usize, [f64; B])>,
     entries: impl Iterator<Item = (usize, usize, f64)>,

@@ -17,12 +17,18 @@
 //!
 //! Why this layout: the passes are bound by the instructions spent per row, so each row
 //! does as little as it can and every matrix value serves all lanes. `L`'s rows are
-//! pre-scaled by their reciprocal pivot, so both triangular passes use one band (8 values
-//! per row for the paper's mesh) and each row's recurrence waits on a single multiply-add:
-//! the forward pass keeps the two latest rows in registers, the backward pass the rows
-//! still to be finished. `M` is stored as its distinct rows, each as its nonzeros only, plus an
+//! pre-scaled by their reciprocal pivot, so each row's recurrence waits on a single
+//! multiply-add: both triangular passes keep the two latest rows in registers. Up to a
+//! half-bandwidth of 7 they run over each row's own profile rather than the padded band
+//! (the mesh interleaves the wires, so the rows of the paper's mesh reach back 2 to 7 rows,
+//! 4.5 on average, and those of `Lᵀ` forward 4 to 7, 5.2 on average), in blocks of six
+//! rows whose lengths are fixed at compile time for the two-to-one mesh; wider bands use
+//! the band kernels, fixed at 15, 31 or 63. `M` is stored as its distinct rows, each as its nonzeros only, plus an
 //! index (uniform elements give a few hundred distinct rows on thousands, with at most six
-//! nonzeros each). The bandwidth is fixed at compile time, padded up to 7, 15, 31 or 63.
+//! nonzeros each).
+//!
+//! Every pass runs over a range of rows; outside it the increment is zero (the caller's
+//! rows at rest, see [`crate::IntegrationParameters::rest_tolerance`]).
 
 use std::collections::HashMap;
 use std::ops::Range;
@@ -52,6 +58,8 @@ pub(crate) struct DenseStep {
     kd: usize,
     /// Row `i`: `L[i][i−kd..i]/L[i][i]`, then `1/L[i][i]` (`kd + 1` values).
     l: Vec<f64>,
+    /// Row profiles of `L` and `Lᵀ`, for bandwidths up to [`PROFILE_MAX`] (else empty).
+    profile: Option<Profiles>,
     /// Slots per stored row of `M` (its most nonzeros, rounded up to 6, 8, 16, … 128).
     nz: usize,
     /// Distinct rows of `M` as their nonzero entries, `nz` slots each: offset `k` in
@@ -66,6 +74,170 @@ pub(crate) struct DenseStep {
     cm: f64,
     /// Update of `p̂`: `p̂ = cp·M·δ − p̂`, `cp = (4/Δt)·(2/Δt)`.
     cp: f64,
+}
+
+/// Largest half-bandwidth whose triangular passes run row by row over the profile.
+pub(crate) const PROFILE_MAX: usize = 7;
+
+/// A triangular factor by rows, each row as its own profile: row `i` holds `len[i] + 1`
+/// values `[c, a_1, …, a_len]` at `offset[i]`, for the recurrence
+/// `x_i = c·r_i − Σ_k a_k·x_{i∓k}` (forward: `L`'s row, `c = 1/L[i][i]`,
+/// `a_k = L[i][i−k]·c`; backward: `Lᵀ`'s row, `a_k = L[i+k][i]·c`).
+///
+/// Why: the mesh interleaves the two wires, so `L`'s rows differ in length (2 to 7 for
+/// the paper's mesh, 4.5 on average); a pass over the padded band would spend 7 on each.
+#[derive(Debug, Clone)]
+struct Profile {
+    len: Vec<u8>,
+    offset: Vec<u32>,
+    vals: Vec<f64>,
+}
+
+impl Profile {
+    /// From `len[i]` and the entry `a(i, k)` for `k` in `1..=len[i]`.
+    fn new(n: usize, dinv: &[f64], len: Vec<u8>, a: impl Fn(usize, usize) -> f64) -> Self {
+        let mut offset = Vec::with_capacity(n);
+        let mut vals = Vec::new();
+        for i in 0..n {
+            offset.push(vals.len() as u32);
+            vals.push(dinv[i]);
+            vals.extend((1..=len[i] as usize).map(|k| a(i, k) * dinv[i]));
+        }
+        Self { len, offset, vals }
+    }
+
+    #[inline(always)]
+    fn row(&self, i: usize) -> (usize, &[f64]) {
+        let (len, at) = (self.len[i] as usize, self.offset[i] as usize);
+        (len, &self.vals[at..at + len + 1])
+    }
+}
+
+#[derive(Debug, Clone)]
+struct Profiles {
+    forward: Profile,
+    backward: Profile,
+    /// Rows made of whole blocks of [`BLOCK`] rows with the profiles [`FWD_BLOCK`] and
+    /// [`BWD_BLOCK`], each starting at `blocks.start + 6·m` (run by the block kernels).
+    blocks: Range<usize>,
+}
+
+/// Rows per block of the periodic profile.
+const BLOCK: usize = 6;
+/// The row lengths of `L` and `Lᵀ` over one period of a mesh that interleaves the contact
+/// wire's nodes two to one with the messenger wire's (the paper's 20 and 10 elements
+/// between droppers, and any mesh in that ratio): one messenger node and two contact-wire
+/// nodes, two DoFs each. Blocks of such rows run with their lengths fixed at compile time;
+/// other rows and meshes use [`profile_row_any`].
+const FWD_BLOCK: [usize; BLOCK] = [2, 3, 6, 7, 4, 5];
+const BWD_BLOCK: [usize; BLOCK] = [5, 4, 7, 6, 5, 4];
+
+/// Offsets of the rows' values in a block, and the block's total.
+const fn block_offsets(len: [usize; BLOCK]) -> [usize; BLOCK + 1] {
+    let mut off = [0; BLOCK + 1];
+    let mut k = 0;
+    while k < BLOCK {
+        off[k + 1] = off[k] + len[k] + 1;
+        k += 1;
+    }
+    off
+}
+const FWD_OFF: [usize; BLOCK + 1] = block_offsets(FWD_BLOCK);
+const BWD_OFF: [usize; BLOCK + 1] = block_offsets(BWD_BLOCK);
+/// Rows a block's window holds: the block and the 7 rows on the side it reads.
+const BLOCK_WIN: usize = BLOCK + PROFILE_MAX;
+
+/// Row `K` of a forward block: `win[PROFILE_MAX + K]` from the rows before it.
+#[inline(always)]
+fn forward_block_row<const B: usize, const LEN: usize, const K: usize, const OFF: usize>(
+    v: &[f64],
+    win: &mut [[f64; B]; BLOCK_WIN],
+    r: &[f64; B],
+    near: &mut [[f64; B]; 2],
+) {
+    let out = profile_row::<B, LEN>(&v[OFF..], r, near, |k| win[PROFILE_MAX + K - k]);
+    win[PROFILE_MAX + K] = out;
+    *near = [out, near[0]];
+}
+
+/// Row `K` of a backward block: `win[K]` from the rows after it.
+#[inline(always)]
+fn backward_block_row<const B: usize, const LEN: usize, const K: usize, const OFF: usize>(
+    v: &[f64],
+    win: &mut [[f64; B]; BLOCK_WIN],
+    near: &mut [[f64; B]; 2],
+) {
+    let r = win[K];
+    let out = profile_row::<B, LEN>(&v[OFF..], &r, near, |k| win[K + k]);
+    win[K] = out;
+    *near = [out, near[0]];
+}
+
+/// One row of a profile recurrence: `c·r − Σ_k a_k·x_k` with `x_1`, `x_2` in `near`
+/// (registers, the chain from row to row) and `x_k`, `k ≥ 3`, from `far(k)`.
+#[inline(always)]
+fn profile_row<const B: usize, const LEN: usize>(
+    v: &[f64],
+    r: &[f64; B],
+    near: &[[f64; B]; 2],
+    far: impl Fn(usize) -> [f64; B],
+) -> [f64; B] {
+    let v = &v[..LEN + 1];
+    // Off the critical path, in two accumulators.
+    let mut acc = [[0.0; B]; 2];
+    for k in 3..=LEN {
+        let x = far(k);
+        for l in 0..B {
+            acc[k % 2][l] = v[k].mul_add(x[l], acc[k % 2][l]);
+        }
+    }
+    let mut out = [0.0; B];
+    for l in 0..B {
+        let mut known = r[l].mul_add(v[0], -(acc[0][l] + acc[1][l]));
+        if LEN >= 2 {
+            known = (-v[2]).mul_add(near[1][l], known);
+        }
+        out[l] = if LEN >= 1 {
+            (-v[1]).mul_add(near[0][l], known)
+        } else {
+            known
+        };
+    }
+    out
+}
+
+/// [`profile_row`] for a row length known at run time (at most [`PROFILE_MAX`]).
+#[inline(always)]
+fn profile_row_any<const B: usize>(
+    len: usize,
+    v: &[f64],
+    r: &[f64; B],
+    near: &[[f64; B]; 2],
+    far: impl Fn(usize) -> [f64; B],
+) -> [f64; B] {
+    match len {
+        0 => profile_row::<B, 0>(v, r, near, far),
+        1 => profile_row::<B, 1>(v, r, near, far),
+        2 => profile_row::<B, 2>(v, r, near, far),
+        3 => profile_row::<B, 3>(v, r, near, far),
+        4 => profile_row::<B, 4>(v, r, near, far),
+        5 => profile_row::<B, 5>(v, r, near, far),
+        6 => profile_row::<B, 6>(v, r, near, far),
+        _ => profile_row::<B, 7>(v, r, near, far),
+    }
+}
+
+/// The whole blocks of `blocks` inside `rows`, as `[first, last)` (`first ≥ last` when
+/// there are none; `first` is then where the rows before the blocks end).
+fn block_span(blocks: &Range<usize>, rows: &Range<usize>) -> (usize, usize) {
+    let from = rows.start.max(blocks.start);
+    let first = blocks.start + (from - blocks.start).div_ceil(BLOCK) * BLOCK;
+    let to = rows.end.min(blocks.end);
+    if first >= to {
+        return (rows.end, rows.end);
+    }
+    let last = first + (to - first) / BLOCK * BLOCK;
+    (first, last)
 }
 
 /// Slots per row of `M` with compiled kernels (beam and bar elements on a line give 5 or 6
@@ -102,6 +274,54 @@ impl DenseStep {
             }
             l[i * w + kd] = dinv[i];
         }
+        let profile = (fk <= PROFILE_MAX).then(|| {
+            let at = |i: usize, j: usize| band[i * (fk + 1) + fk - (i - j)];
+            // Row i of L reaches back to its first nonzero; column i reaches down to the
+            // last row whose reach includes it.
+            let first: Vec<usize> = (0..n)
+                .map(|i| {
+                    (i.saturating_sub(fk)..i)
+                        .find(|&j| at(i, j) != 0.0)
+                        .unwrap_or(i)
+                })
+                .collect();
+            let mut down = vec![0u8; n];
+            for (i, &f) in first.iter().enumerate() {
+                for j in f..i {
+                    down[j] = down[j].max((i - j) as u8);
+                }
+            }
+            let back: Vec<u8> = (0..n).map(|i| (i - first[i]) as u8).collect();
+            // The longest run of whole blocks with the compiled profiles.
+            let fits = |r: usize| {
+                r + BLOCK <= n
+                    && (0..BLOCK).all(|k| {
+                        back[r + k] as usize == FWD_BLOCK[k] && down[r + k] as usize == BWD_BLOCK[k]
+                    })
+            };
+            let mut blocks = 0..0;
+            for phase in 0..BLOCK {
+                let mut r = phase;
+                while r + BLOCK <= n {
+                    if fits(r) {
+                        let start = r;
+                        while fits(r) {
+                            r += BLOCK;
+                        }
+                        if r - start > blocks.len() {
+                            blocks = start..r;
+                        }
+                    } else {
+                        r += BLOCK;
+                    }
+                }
+            }
+            Profiles {
+                forward: Profile::new(n, dinv, back, |i, k| at(i, i - k)),
+                backward: Profile::new(n, dinv, down, |i, k| at(i + k, i)),
+                blocks,
+            }
+        });
         let rows: Vec<Vec<(u8, f64)>> = (0..n)
             .map(|i| {
                 (0..=2 * kd)
@@ -138,6 +358,7 @@ impl DenseStep {
             n,
             kd,
             l,
+            profile,
             nz,
             mass_cols,
             mass_vals,
@@ -188,6 +409,9 @@ impl DenseStep {
         sparse: &[(usize, [f64; B])],
         rows: Range<usize>,
     ) {
+        if let Some(pr) = &self.profile {
+            return self.forward_profile(pr, y, s, p, sparse, rows);
+        }
         match self.kd {
             7 => self.forward_fixed::<B, 7, 8>(y, s, p, sparse, rows),
             15 => self.forward_fixed::<B, 15, 16>(y, s, p, sparse, rows),
@@ -200,6 +424,9 @@ impl DenseStep {
     /// and zero outside `rows`, as for [`Self::forward`]); rows before `rows` are left
     /// zero.
     pub fn backward<const B: usize>(&self, y: &mut [[f64; B]], rows: Range<usize>) {
+        if let Some(pr) = &self.profile {
+            return self.backward_profile(pr, y, rows);
+        }
         match self.kd {
             7 => self.backward_fixed::<B, 7, 8>(y, rows),
             15 => self.backward_fixed::<B, 15, 16>(y, rows),
@@ -244,6 +471,151 @@ impl DenseStep {
             32 => self.update_fixed::<B, 32, WIN>(delta, q, s, p, rows),
             64 => self.update_fixed::<B, 64, WIN>(delta, q, s, p, rows),
             _ => self.update_fixed::<B, 128, WIN>(delta, q, s, p, rows),
+        }
+    }
+
+    fn forward_profile<const B: usize>(
+        &self,
+        pr: &Profiles,
+        y: &mut [[f64; B]],
+        s: &[[f64; B]],
+        p: &[[f64; B]],
+        sparse: &[(usize, [f64; B])],
+        rows: Range<usize>,
+    ) {
+        let (n, pad) = (self.n, self.kd);
+        assert_eq!(pad, PROFILE_MAX, "profile padding");
+        assert_eq!(y.len(), self.padded_len(), "padded increment");
+        assert!(
+            s.len() == n && p.len() == n && rows.end <= n,
+            "lane vectors, rows"
+        );
+        assert!(
+            sparse.iter().all(|(r, _)| rows.contains(r)),
+            "sparse forces inside the rows"
+        );
+        let lf = &pr.forward;
+        let sum = |i: usize| -> [f64; B] { std::array::from_fn(|l| p[i][l] + s[i][l]) };
+        // Rows i − 1 and i − 2 (zero before `rows`), kept in registers.
+        let mut near = [[0.0; B]; 2];
+        let single = |i: usize,
+                      y: &mut [[f64; B]],
+                      near: &mut [[f64; B]; 2],
+                      extra: &mut &[(usize, [f64; B])]| {
+            let mut r = sum(i);
+            if let Some(((at, f), rest)) = extra.split_first() {
+                if *at == i {
+                    for l in 0..B {
+                        r[l] += f[l];
+                    }
+                    *extra = rest;
+                }
+            }
+            let (len, v) = lf.row(i);
+            let out = profile_row_any(len, v, &r, near, |k| y[i + pad - k]);
+            y[i + pad] = out;
+            *near = [out, near[0]];
+        };
+        let mut extra = sparse;
+        let (first, last) = block_span(&pr.blocks, &rows);
+        for i in rows.start..first {
+            single(i, y, &mut near, &mut extra);
+        }
+        for r0 in (first..last).step_by(BLOCK) {
+            // A block with a sparse force runs row by row (a few blocks a step).
+            if extra.first().is_some_and(|(at, _)| *at < r0 + BLOCK) {
+                for i in r0..r0 + BLOCK {
+                    single(i, y, &mut near, &mut extra);
+                }
+                continue;
+            }
+            let at = lf.offset[r0] as usize;
+            let v = &lf.vals[at..at + FWD_OFF[BLOCK]];
+            let win: &mut [[f64; B]; BLOCK_WIN] = (&mut y
+                [r0 + pad - PROFILE_MAX..r0 + pad + BLOCK])
+                .try_into()
+                .expect("block window");
+            forward_block_row::<B, { FWD_BLOCK[0] }, 0, { FWD_OFF[0] }>(
+                v,
+                win,
+                &sum(r0),
+                &mut near,
+            );
+            forward_block_row::<B, { FWD_BLOCK[1] }, 1, { FWD_OFF[1] }>(
+                v,
+                win,
+                &sum(r0 + 1),
+                &mut near,
+            );
+            forward_block_row::<B, { FWD_BLOCK[2] }, 2, { FWD_OFF[2] }>(
+                v,
+                win,
+                &sum(r0 + 2),
+                &mut near,
+            );
+            forward_block_row::<B, { FWD_BLOCK[3] }, 3, { FWD_OFF[3] }>(
+                v,
+                win,
+                &sum(r0 + 3),
+                &mut near,
+            );
+            forward_block_row::<B, { FWD_BLOCK[4] }, 4, { FWD_OFF[4] }>(
+                v,
+                win,
+                &sum(r0 + 4),
+                &mut near,
+            );
+            forward_block_row::<B, { FWD_BLOCK[5] }, 5, { FWD_OFF[5] }>(
+                v,
+                win,
+                &sum(r0 + 5),
+                &mut near,
+            );
+        }
+        for i in last.max(first)..rows.end {
+            single(i, y, &mut near, &mut extra);
+        }
+    }
+
+    fn backward_profile<const B: usize>(
+        &self,
+        pr: &Profiles,
+        y: &mut [[f64; B]],
+        rows: Range<usize>,
+    ) {
+        let pad = self.kd;
+        assert_eq!(pad, PROFILE_MAX, "profile padding");
+        assert_eq!(y.len(), self.padded_len(), "padded increment");
+        assert!(rows.end <= self.n, "rows");
+        let lb = &pr.backward;
+        // Rows i + 1 and i + 2 (zero after `rows`), kept in registers.
+        let mut near = [[0.0; B]; 2];
+        let single = |i: usize, y: &mut [[f64; B]], near: &mut [[f64; B]; 2]| {
+            let (len, v) = lb.row(i);
+            let r = y[i + pad];
+            let out = profile_row_any(len, v, &r, near, |k| y[i + pad + k]);
+            y[i + pad] = out;
+            *near = [out, near[0]];
+        };
+        let (first, last) = block_span(&pr.blocks, &rows);
+        for i in (last.max(first)..rows.end).rev() {
+            single(i, y, &mut near);
+        }
+        for r0 in (first..last).step_by(BLOCK).rev() {
+            let at = lb.offset[r0] as usize;
+            let v = &lb.vals[at..at + BWD_OFF[BLOCK]];
+            let win: &mut [[f64; B]; BLOCK_WIN] = (&mut y[r0 + pad..r0 + pad + BLOCK_WIN])
+                .try_into()
+                .expect("block window");
+            backward_block_row::<B, { BWD_BLOCK[5] }, 5, { BWD_OFF[5] }>(v, win, &mut near);
+            backward_block_row::<B, { BWD_BLOCK[4] }, 4, { BWD_OFF[4] }>(v, win, &mut near);
+            backward_block_row::<B, { BWD_BLOCK[3] }, 3, { BWD_OFF[3] }>(v, win, &mut near);
+            backward_block_row::<B, { BWD_BLOCK[2] }, 2, { BWD_OFF[2] }>(v, win, &mut near);
+            backward_block_row::<B, { BWD_BLOCK[1] }, 1, { BWD_OFF[1] }>(v, win, &mut near);
+            backward_block_row::<B, { BWD_BLOCK[0] }, 0, { BWD_OFF[0] }>(v, win, &mut near);
+        }
+        for i in (rows.start..first).rev() {
+            single(i, y, &mut near);
         }
     }
 
@@ -541,6 +913,81 @@ mod tests {
                 assert_eq!((qa[i], sa[i], pa[i]), (qb[i], sb[i], pb[i]), "row {i}");
             } else {
                 assert_eq!((qb[i], sb[i], pb[i]), (q0[i], s[i], p[i]), "row {i}");
+            }
+        }
+    }
+
+    /// The catenary's own `K_int` (two to one mesh): the profile passes, blocks included,
+    /// against the plain banded solve, over the whole line and over a part of it.
+    #[test]
+    fn profile_blocks_match_the_band_solve() {
+        use panhead_ocl_model::{Catenary, CatenaryConfig};
+        let mut c = CatenaryConfig::default();
+        c.geometry.spans = 2;
+        c.mesh.contact_wire_elements = 4;
+        c.mesh.messenger_wire_elements = 2;
+        let cat = Catenary::new(&c).unwrap();
+        let (m, k) = (cat.mass(), cat.stiffness());
+        let mut kint = k.clone();
+        kint.scale_add(2.2, 6.4e7, m);
+        let factor = kint.cholesky().unwrap();
+        let step = DenseStep::new(&factor, m, COEF).unwrap();
+        let n = factor.order();
+        let pr = step.profile.as_ref().expect("profile kernels");
+        assert!(
+            pr.blocks.len() > n * 9 / 10,
+            "blocks {:?} of {n}",
+            pr.blocks
+        );
+        let pad = step.pad();
+        let lane = |i: usize, v: usize| ((i * (v + 3)) as f64 * 0.61).sin();
+        let s: Vec<[f64; 2]> = (0..n).map(|i| [lane(i, 0), lane(i, 1)]).collect();
+        let p: Vec<[f64; 2]> = (0..n).map(|i| [lane(i, 2), 0.5]).collect();
+        // Sparse forces inside blocks, at block starts and just before the part's end.
+        let sparse = [(40, [1.0, 2.0]), (61, [-3.0, 0.5]), (n - 2, [0.25, 4.0])];
+        for rows in [0..n, 30..n - 1] {
+            let mut y = vec![[0.0; 2]; step.padded_len()];
+            let sp: Vec<_> = sparse
+                .iter()
+                .filter(|(r, _)| rows.contains(r))
+                .cloned()
+                .collect();
+            step.forward(&mut y, &s, &p, &sp, rows.clone());
+            step.backward(&mut y, rows.clone());
+            for v in 0..2 {
+                let mut b: Vec<f64> = (0..n).map(|i| p[i][v] + s[i][v]).collect();
+                for (r, f) in &sp {
+                    b[*r] += f[v];
+                }
+                // The part's solve is that of the right-hand side zero before its rows,
+                // cut after them.
+                let mut want = vec![0.0; n];
+                want[rows.clone()].copy_from_slice(&b[rows.clone()]);
+                let mut fw = want.clone();
+                let band = factor.lower_band();
+                let (kd, dinv) = (factor.half_bandwidth(), factor.reciprocal_pivots());
+                for i in rows.clone() {
+                    let mut t = fw[i];
+                    for j in i.saturating_sub(kd).max(rows.start)..i {
+                        t -= band[i * (kd + 1) + kd - (i - j)] * fw[j];
+                    }
+                    fw[i] = t * dinv[i];
+                }
+                for i in rows.clone().rev() {
+                    let mut t = fw[i];
+                    for j in i + 1..(i + kd + 1).min(rows.end) {
+                        t -= band[j * (kd + 1) + kd - (j - i)] * fw[j];
+                    }
+                    fw[i] = t * dinv[i];
+                }
+                for i in 0..n {
+                    let got = y[i + pad][v];
+                    let w = if rows.contains(&i) { fw[i] } else { 0.0 };
+                    assert!(
+                        (got - w).abs() <= 1e-12 * (1.0 + w.abs()),
+                        "row {i}: {got} vs {w}"
+                    );
+                }
             }
         }
     }
