@@ -69,6 +69,8 @@ pub(crate) struct DenseStep {
     mass_vals: Vec<f64>,
     /// Row `i` of `M` is `mass_rows[mass_index[i]]`.
     mass_index: Vec<u32>,
+    /// `M`'s rows in blocks of the two-to-one mesh, for the update pass (else `None`).
+    mass_blocks: Option<MassBlocks>,
     /// Update of `ŝ`: `ŝ += cb·b + cm·M·δ`, `cb = −2/B`, `cm = 2·A/B`.
     cb: f64,
     cm: f64,
@@ -227,6 +229,96 @@ fn profile_row_any<const B: usize>(
     }
 }
 
+/// `M`'s row patterns over one block of the two-to-one mesh (the rows of [`FWD_BLOCK`]):
+/// the columns, relative to the row, that may hold a nonzero (equal elements cancel some
+/// of them, so a row's own nonzeros are a subset).
+const MASS_BLOCK: [[isize; 6]; BLOCK] = [
+    [-2, -1, 0, 1, 4, 5],
+    [-3, -2, -1, 0, 3, 4],
+    [-6, -5, 0, 1, 6, 7],
+    [-7, -6, -1, 0, 5, 6],
+    [-4, -3, 0, 1, 2, 3],
+    [-5, -4, -1, 0, 1, 2],
+];
+/// Rows an update block's window holds: the block and 7 rows on each side.
+const MASS_WIN: usize = BLOCK + 2 * PROFILE_MAX;
+
+/// `M`'s rows laid out for blocks of [`MASS_BLOCK`]: row `i`'s values on its pattern are
+/// `vals[6·index[i]..]` (distinct rows stored once).
+#[derive(Debug, Clone)]
+struct MassBlocks {
+    blocks: Range<usize>,
+    index: Vec<u32>,
+    vals: Vec<f64>,
+}
+
+impl MassBlocks {
+    /// `None` unless `M`'s bandwidth is at most [`PROFILE_MAX`] and whole blocks fit.
+    fn new(mass: &SymBanded) -> Option<Self> {
+        let n = mass.order();
+        if mass.half_bandwidth() > PROFILE_MAX {
+            return None;
+        }
+        let kd = mass.half_bandwidth() as isize;
+        let row_fits = |i: usize, pattern: &[isize; 6]| {
+            (-kd..=kd).all(|o| {
+                let j = i as isize + o;
+                j < 0 || j >= n as isize || pattern.contains(&o) || mass.get(i, j as usize) == 0.0
+            })
+        };
+        let fits = |r: usize| r + BLOCK <= n && (0..BLOCK).all(|k| row_fits(r + k, &MASS_BLOCK[k]));
+        let blocks = longest_block_run(n, fits);
+        if blocks.is_empty() {
+            return None;
+        }
+        let mut seen: HashMap<[u64; 6], u32> = HashMap::new();
+        let (mut index, mut vals) = (vec![0; n], Vec::new());
+        for i in blocks.clone() {
+            let pattern = &MASS_BLOCK[(i - blocks.start) % BLOCK];
+            let v: [f64; 6] = std::array::from_fn(|k| {
+                let j = i as isize + pattern[k];
+                if j < 0 || j >= n as isize {
+                    0.0
+                } else {
+                    mass.get(i, j as usize)
+                }
+            });
+            let next = seen.len() as u32;
+            index[i] = *seen.entry(v.map(f64::to_bits)).or_insert_with(|| {
+                vals.extend(v);
+                next
+            });
+        }
+        Some(Self {
+            blocks,
+            index,
+            vals,
+        })
+    }
+}
+
+/// The longest run of whole blocks (each `fits`), over every phase.
+fn longest_block_run(n: usize, fits: impl Fn(usize) -> bool) -> Range<usize> {
+    let mut blocks = 0..0;
+    for phase in 0..BLOCK {
+        let mut r = phase;
+        while r + BLOCK <= n {
+            if fits(r) {
+                let start = r;
+                while fits(r) {
+                    r += BLOCK;
+                }
+                if r - start > blocks.len() {
+                    blocks = start..r;
+                }
+            } else {
+                r += BLOCK;
+            }
+        }
+    }
+    blocks
+}
+
 /// The whole blocks of `blocks` inside `rows`, as `[first, last)` (`first ≥ last` when
 /// there are none; `first` is then where the rows before the blocks end).
 fn block_span(blocks: &Range<usize>, rows: &Range<usize>) -> (usize, usize) {
@@ -299,23 +391,7 @@ impl DenseStep {
                         back[r + k] as usize == FWD_BLOCK[k] && down[r + k] as usize == BWD_BLOCK[k]
                     })
             };
-            let mut blocks = 0..0;
-            for phase in 0..BLOCK {
-                let mut r = phase;
-                while r + BLOCK <= n {
-                    if fits(r) {
-                        let start = r;
-                        while fits(r) {
-                            r += BLOCK;
-                        }
-                        if r - start > blocks.len() {
-                            blocks = start..r;
-                        }
-                    } else {
-                        r += BLOCK;
-                    }
-                }
-            }
+            let blocks = longest_block_run(n, fits);
             Profiles {
                 forward: Profile::new(n, dinv, back, |i, k| at(i, i - k)),
                 backward: Profile::new(n, dinv, down, |i, k| at(i + k, i)),
@@ -363,6 +439,7 @@ impl DenseStep {
             mass_cols,
             mass_vals,
             mass_index,
+            mass_blocks: (kd == PROFILE_MAX).then(|| MassBlocks::new(mass)).flatten(),
             cb: -2.0 * c.inv_b,
             cm: 2.0 * c.am * c.inv_b,
             cp: c.a2 * c.two_dt,
@@ -446,12 +523,68 @@ impl DenseStep {
         p: &mut [[f64; B]],
         rows: Range<usize>,
     ) {
+        // With few lanes the pass is bound by its instructions, and blocks with the mass
+        // pattern fixed at compile time save the index arithmetic (about half the pass for
+        // one lane); with eight it is bound by its loads, which blocks do not save (a probe
+        // measured them about 5 % slower there).
+        if let Some(mb) = self.mass_blocks.as_ref().filter(|_| B <= 4) {
+            let (first, last) = block_span(&mb.blocks, &rows);
+            self.update_window::<B, 16>(delta, q, s, p, rows.start..first);
+            for r0 in (first..last).step_by(BLOCK) {
+                self.update_block(mb, r0, delta, q, s, p);
+            }
+            self.update_window::<B, 16>(delta, q, s, p, last.max(first)..rows.end);
+            return;
+        }
         // The mass window is 2·kd + 1 rows rounded up to a power of two.
         match self.kd {
             7 => self.update_window::<B, 16>(delta, q, s, p, rows),
             15 => self.update_window::<B, 32>(delta, q, s, p, rows),
             31 => self.update_window::<B, 64>(delta, q, s, p, rows),
             _ => self.update_window::<B, 128>(delta, q, s, p, rows),
+        }
+    }
+
+    /// [`Self::update`] for the block of rows `r0..r0 + 6`.
+    #[inline(always)]
+    fn update_block<const B: usize>(
+        &self,
+        mb: &MassBlocks,
+        r0: usize,
+        delta: &[[f64; B]],
+        q: &mut [[f64; B]],
+        s: &mut [[f64; B]],
+        p: &mut [[f64; B]],
+    ) {
+        // Row r0 + j − 7 of the increment is win[j].
+        let win: &[[f64; B]; MASS_WIN] = delta[r0 + self.kd - PROFILE_MAX..][..MASS_WIN]
+            .try_into()
+            .expect("mass window");
+        let q: &mut [[f64; B]; BLOCK] = (&mut q[r0..r0 + BLOCK]).try_into().expect("block");
+        let s: &mut [[f64; B]; BLOCK] = (&mut s[r0..r0 + BLOCK]).try_into().expect("block");
+        let p: &mut [[f64; B]; BLOCK] = (&mut p[r0..r0 + BLOCK]).try_into().expect("block");
+        let index: &[u32; BLOCK] = mb.index[r0..r0 + BLOCK].try_into().expect("block");
+        let (cb, cm, cp) = (self.cb, self.cm, self.cp);
+        for k in 0..BLOCK {
+            let at = 6 * index[k] as usize;
+            let v: &[f64; 6] = mb.vals[at..at + 6].try_into().expect("mass row");
+            // One sum in column order, as in `update_fixed` (the zero slots add exact
+            // zeros), so that both give the same bits.
+            let mut md = [0.0; B];
+            for (slot, &o) in MASS_BLOCK[k].iter().enumerate() {
+                let x = &win[((PROFILE_MAX + k) as isize + o) as usize];
+                for l in 0..B {
+                    md[l] = v[slot].mul_add(x[l], md[l]);
+                }
+            }
+            let d = win[PROFILE_MAX + k];
+            for l in 0..B {
+                let md = md[l];
+                let b = p[k][l] + s[k][l];
+                q[k][l] += d[l];
+                s[k][l] = cm.mul_add(md, cb.mul_add(b, s[k][l]));
+                p[k][l] = cp.mul_add(md, -p[k][l]);
+            }
         }
     }
 
@@ -759,17 +892,18 @@ impl DenseStep {
                 .try_into()
                 .expect("mass row");
             let win: &[[f64; B]; WIN] = win.try_into().expect("mass window");
-            let mut acc = [[0.0; B]; 2];
+            // One sum in column order (see `update_block`).
+            let mut md = [0.0; B];
             for k in 0..NZ {
                 // The mask keeps the index inside the window without a bounds check.
                 let x = &win[cols[k] as usize & (WIN - 1)];
                 for v in 0..B {
-                    acc[k % 2][v] = vals[k].mul_add(x[v], acc[k % 2][v]);
+                    md[v] = vals[k].mul_add(x[v], md[v]);
                 }
             }
             let d = win[kd];
             for v in 0..B {
-                let md = acc[0][v] + acc[1][v];
+                let md = md[v];
                 let b = pi[v] + si[v];
                 qi[v] += d[v];
                 si[v] = cm.mul_add(md, cb.mul_add(b, si[v]));
@@ -987,6 +1121,36 @@ mod tests {
                         (got - w).abs() <= 1e-12 * (1.0 + w.abs()),
                         "row {i}: {got} vs {w}"
                     );
+                }
+            }
+            // The update in blocks against the row-by-row one (the same products, with
+            // zero slots where equal elements cancel, so equal to rounding).
+            let mb = step.mass_blocks.as_ref().expect("mass blocks");
+            assert!(
+                mb.blocks.len() > n * 9 / 10,
+                "mass blocks {:?} of {n}",
+                mb.blocks
+            );
+            let mut plain = step.clone();
+            plain.mass_blocks = None;
+            let q0: Vec<[f64; 2]> = (0..n).map(|i| [lane(i, 4), lane(i, 5)]).collect();
+            let (mut qa, mut sa, mut pa) = (q0.clone(), s.clone(), p.clone());
+            let (mut qb, mut sb, mut pb) = (q0.clone(), s.clone(), p.clone());
+            step.update(&y, &mut qa, &mut sa, &mut pa, rows.clone());
+            plain.update(&y, &mut qb, &mut sb, &mut pb, rows.clone());
+            for i in 0..n {
+                for v in 0..2 {
+                    let pairs = [
+                        (qa[i][v], qb[i][v]),
+                        (sa[i][v], sb[i][v]),
+                        (pa[i][v], pb[i][v]),
+                    ];
+                    for (a, b) in pairs {
+                        assert!(
+                            (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                            "row {i}: {a} vs {b}"
+                        );
+                    }
                 }
             }
         }
