@@ -1123,8 +1123,8 @@ mod tests {
                     );
                 }
             }
-            // The update in blocks against the row-by-row one (the same products, with
-            // zero slots where equal elements cancel, so equal to rounding).
+            // The update in blocks against the row-by-row one: the same sums in the same
+            // order (zero slots where equal elements cancel add exact zeros), so equal.
             let mb = step.mass_blocks.as_ref().expect("mass blocks");
             assert!(
                 mb.blocks.len() > n * 9 / 10,
@@ -1146,10 +1146,7 @@ mod tests {
                         (pa[i][v], pb[i][v]),
                     ];
                     for (a, b) in pairs {
-                        assert!(
-                            (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
-                            "row {i}: {a} vs {b}"
-                        );
+                        assert!(a == b, "row {i}: {a} vs {b}");
                     }
                 }
             }
