@@ -2,7 +2,8 @@
 //!
 //! `cargo run --release -p panhead-interaction-solver --example en50318_sweep -- c1 c2 c3 alpha beta [spans [steady_arm_mass [spacing [steady_arm_stiffness [section_start
 //! [dropper_ea]]]]]]]` (the section is two spans from `section_start`, m; `dropper_ea` in N)
-//! prints how many of the 32 values fall in range and the ones that do not.
+//! prints how many of the 32 values fall in range, the ones that do not, and the three
+//! values closest to a bound (margin as a share of the range's width).
 
 use panhead_interaction_solver::en50318::*;
 fn main() {
@@ -48,6 +49,25 @@ fn main() {
                 c.max
             );
         }
+    }
+    let mut margins: Vec<(f64, String)> = checks
+        .iter()
+        .map(|c| {
+            let m = (c.value - c.min).min(c.max - c.value) / (c.max - c.min);
+            let name = format!(
+                "{}{}/{}={:.1}",
+                c.speed_kmh,
+                &c.pantograph[..1],
+                c.quantity,
+                c.value
+            );
+            (m, name)
+        })
+        .collect();
+    margins.sort_by(|a, b| a.0.total_cmp(&b.0));
+    line += " | closest:";
+    for (m, name) in &margins[..3] {
+        line += &format!(" {name} ({:.0} %)", 100.0 * m);
     }
     println!("{line}");
 }

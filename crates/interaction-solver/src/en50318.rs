@@ -1,8 +1,10 @@
 //! The EN 50318:2018 dynamic validation (paper Table 7): simple AC catenary, two
 //! reference pantographs 200 m apart, 275 and 320 km/h.
 //!
-//! Contact forces are filtered 0–20 Hz (an FFT brick-wall filter over the whole record,
-//! zero phase); σ per band by band-pass filtering the same way. Statistics are taken over
+//! Every quantity is taken in the standard's validation range, 0–20 Hz: the contact force,
+//! the contact point's height and the steady arms' uplift are filtered 0–20 Hz (an FFT
+//! brick-wall filter over the whole record, zero phase); σ per band by band-pass filtering
+//! the same way. Statistics are taken over
 //! an evaluation section of two central spans, where both pantographs run free of the
 //! start transient and far from the ends.
 //!
@@ -229,15 +231,16 @@ pub fn statistics(out: &RunOutput, pantograph: usize, section: (f64, f64), span:
     let f5 = pick(&band_filter(&total, out.dt, -1.0, 5.0));
     let f520 = pick(&band_filter(&total, out.dt, 5.0, 20.0));
     let (mean, std) = stats(&f20);
-    let height = pick(&contacts[0].height);
+    let height = pick(&band_filter(&contacts[0].height, out.dt, -1.0, 20.0));
     let uplift = out
         .observed
         .iter()
         .filter(|o| o.x >= section.0 && o.x <= section.1)
         .flat_map(|o| {
+            let u = band_filter(&o.uplift, out.dt, -1.0, 20.0);
             (0..n)
                 .filter(move |&i| (x[i] - o.x).abs() <= span / 2.0)
-                .map(move |i| o.uplift[i])
+                .map(move |i| u[i])
         })
         .fold(f64::NEG_INFINITY, f64::max);
     vec![

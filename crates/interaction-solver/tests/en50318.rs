@@ -1,13 +1,9 @@
-//! The EN 50318:2018 dynamic case: a regression guard on the agreement reached so far.
-//!
-//! Not every one of the 32 values is in range yet (30 are; see docs/interaction-solver.md);
-//! this test pins the mean contact forces to the static uplift, the count of values in
-//! range and which quantities must pass, so a change that degrades the model fails here.
+//! The EN 50318:2018 dynamic case (paper Table 7): all 32 values in their ranges.
 
 use panhead_interaction_solver::en50318::{run_all, Case};
 
 #[test]
-fn en50318_agreement_does_not_regress() {
+fn en50318_values_are_in_range() {
     let checks = run_all(&Case::default()).unwrap();
     assert_eq!(checks.len(), 32);
     for c in checks.iter().filter(|c| c.quantity == "mean") {
@@ -21,20 +17,15 @@ fn en50318_agreement_does_not_regress() {
             c.value
         );
     }
-    let passed = checks.iter().filter(|c| c.pass()).count();
-    assert!(passed >= 30, "{passed} of 32 in range");
-    // Every value but the 320 km/h steady-arm uplift is in range.
-    for c in checks
+    let failed: Vec<String> = checks
         .iter()
-        .filter(|c| !(c.quantity == "uplift_max" && c.speed_kmh > 300.0))
-    {
-        assert!(
-            c.pass(),
-            "{} {} {}: {}",
-            c.speed_kmh,
-            c.pantograph,
-            c.quantity,
-            c.value
-        );
-    }
+        .filter(|c| !c.pass())
+        .map(|c| {
+            format!(
+                "{} {} {}: {} not in [{}, {}]",
+                c.speed_kmh, c.pantograph, c.quantity, c.value, c.min, c.max
+            )
+        })
+        .collect();
+    assert!(failed.is_empty(), "out of range: {failed:?}");
 }

@@ -24,7 +24,7 @@ pub fn run_en50318(json: bool) -> Result<bool, CliError> {
     }
     println!("EN 50318:2018 dynamic validation (paper Table 7)");
     println!(
-        "{} spans, two EN 50318 pantographs {} m apart, section {}–{} m, forces filtered 0–20 Hz\n",
+        "{} spans, two EN 50318 pantographs {} m apart, section {}–{} m, all quantities filtered 0–20 Hz\n",
         case.catenary.geometry.spans, case.spacing, case.section.0, case.section.1
     );
     println!(
