@@ -15,6 +15,10 @@
 //!   down on the pantograph.
 //! - Samples are taken at every step, t = Δt, 2Δt, …; positions come with them so later
 //!   stages can work in the distance domain.
+//! - A run starts at rest, in static equilibrium with its initial forces; rows of the
+//!   catenary still at rest (ahead of the wave front, to 1e-20 N) are left out of each
+//!   step's passes ([`IntegrationParameters::rest_tolerance`], counted in
+//!   [`RunStats::rows_updated`]).
 //!
 //! ## Example
 //! ```
