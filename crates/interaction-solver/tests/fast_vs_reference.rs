@@ -153,6 +153,14 @@ fn bad_runs_are_clear_errors() {
         Simulation::new(&cat, bad),
         Err(SolverError::InvalidParameter { .. })
     ));
+    for rest_tolerance in [-1e-20, f64::NAN] {
+        let bad = IntegrationParameters {
+            rest_tolerance,
+            ..IntegrationParameters::default()
+        };
+        let err = Simulation::new(&cat, bad).err().expect("a bad rest tolerance");
+        assert!(err.to_string().contains("rest_tolerance"), "{err}");
+    }
     let flex = FlexiblePantograph::new(&FlexibleConfig::default()).unwrap();
     let wide = |_: f64| 0.7;
     let geo = LineGeometry {
