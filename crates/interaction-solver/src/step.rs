@@ -58,7 +58,7 @@ pub(crate) struct DenseStep {
     kd: usize,
     /// Row `i`: `L[i][i−kd..i]/L[i][i]`, then `1/L[i][i]` (`kd + 1` values).
     l: Vec<f64>,
-    /// Row profiles of `L` and `Lᵀ`, for bandwidths up to [`PROFILE_MAX`] (else empty).
+    /// Row profiles of `L` and `Lᵀ`, when the padded bandwidth is [`PROFILE_MAX`].
     profile: Option<Profiles>,
     /// Slots per stored row of `M` (its most nonzeros, rounded up to 6, 8, 16, … 128).
     nz: usize,
@@ -366,7 +366,7 @@ impl DenseStep {
             }
             l[i * w + kd] = dinv[i];
         }
-        let profile = (fk <= PROFILE_MAX).then(|| {
+        let profile = (kd == PROFILE_MAX).then(|| {
             let at = |i: usize, j: usize| band[i * (fk + 1) + fk - (i - j)];
             // Row i of L reaches back to its first nonzero; column i reaches down to the
             // last row whose reach includes it.

@@ -158,7 +158,9 @@ fn bad_runs_are_clear_errors() {
             rest_tolerance,
             ..IntegrationParameters::default()
         };
-        let err = Simulation::new(&cat, bad).err().expect("a bad rest tolerance");
+        let err = Simulation::new(&cat, bad)
+            .err()
+            .expect("a bad rest tolerance");
         assert!(err.to_string().contains("rest_tolerance"), "{err}");
     }
     let flex = FlexiblePantograph::new(&FlexibleConfig::default()).unwrap();
