@@ -23,9 +23,9 @@
 //! (the mesh interleaves the wires, so the rows of the paper's mesh reach back 2 to 7 rows,
 //! 4.5 on average, and those of `Lᵀ` forward 4 to 7, 5.2 on average), in blocks of six
 //! rows whose lengths are fixed at compile time for the two-to-one mesh; wider bands use
-//! the band kernels, fixed at 15, 31 or 63. `M` is stored as its distinct rows, each as its nonzeros only, plus an
-//! index (uniform elements give a few hundred distinct rows on thousands, with at most six
-//! nonzeros each).
+//! the band kernels, fixed at 15, 31 or 63. `M` is stored as its distinct rows, each as
+//! its nonzeros only, plus an index (uniform elements give a few hundred distinct rows on
+//! thousands, with at most six nonzeros each).
 //!
 //! Every pass runs over a range of rows; outside it the increment is zero (the caller's
 //! rows at rest, see [`crate::IntegrationParameters::rest_tolerance`]).
@@ -56,9 +56,11 @@ pub(crate) struct DenseStep {
     n: usize,
     /// Padded half-bandwidth.
     kd: usize,
-    /// Row `i`: `L[i][i−kd..i]/L[i][i]`, then `1/L[i][i]` (`kd + 1` values).
+    /// For the band kernels (wider bands): row `i` is `L[i][i−kd..i]/L[i][i]`, then
+    /// `1/L[i][i]` (`kd + 1` values); empty when `profile` is used.
     l: Vec<f64>,
-    /// Row profiles of `L` and `Lᵀ`, when the padded bandwidth is [`PROFILE_MAX`].
+    /// Row profiles of `L` and `Lᵀ`, when the padded bandwidth is [`PROFILE_MAX`]: the
+    /// triangular passes then run over them, not over `l`.
     profile: Option<Profiles>,
     /// Slots per stored row of `M` (its most nonzeros, rounded up to 6, 8, 16, … 128).
     nz: usize,
@@ -358,13 +360,16 @@ impl DenseStep {
             })?;
         let (band, dinv) = (factor.lower_band(), factor.reciprocal_pivots());
         let fk = factor.half_bandwidth();
-        let w = kd + 1;
-        let mut l = vec![0.0; n * w];
-        for i in 0..n {
-            for j in i.saturating_sub(fk)..i {
-                l[i * w + kd - (i - j)] = band[i * (fk + 1) + fk - (i - j)] * dinv[i];
+        let mut l = Vec::new();
+        if kd != PROFILE_MAX {
+            let w = kd + 1;
+            l = vec![0.0; n * w];
+            for i in 0..n {
+                for j in i.saturating_sub(fk)..i {
+                    l[i * w + kd - (i - j)] = band[i * (fk + 1) + fk - (i - j)] * dinv[i];
+                }
+                l[i * w + kd] = dinv[i];
             }
-            l[i * w + kd] = dinv[i];
         }
         let profile = (kd == PROFILE_MAX).then(|| {
             let at = |i: usize, j: usize| band[i * (fk + 1) + fk - (i - j)];
@@ -490,7 +495,6 @@ impl DenseStep {
             return self.forward_profile(pr, y, s, p, sparse, rows);
         }
         match self.kd {
-            7 => self.forward_fixed::<B, 7, 8>(y, s, p, sparse, rows),
             15 => self.forward_fixed::<B, 15, 16>(y, s, p, sparse, rows),
             31 => self.forward_fixed::<B, 31, 32>(y, s, p, sparse, rows),
             _ => self.forward_fixed::<B, 63, 64>(y, s, p, sparse, rows),
@@ -505,7 +509,6 @@ impl DenseStep {
             return self.backward_profile(pr, y, rows);
         }
         match self.kd {
-            7 => self.backward_fixed::<B, 7, 8>(y, rows),
             15 => self.backward_fixed::<B, 15, 16>(y, rows),
             31 => self.backward_fixed::<B, 31, 32>(y, rows),
             _ => self.backward_fixed::<B, 63, 64>(y, rows),
@@ -556,10 +559,8 @@ impl DenseStep {
         s: &mut [[f64; B]],
         p: &mut [[f64; B]],
     ) {
-        // Row r0 + j − 7 of the increment is win[j].
-        let win: &[[f64; B]; MASS_WIN] = delta[r0 + self.kd - PROFILE_MAX..][..MASS_WIN]
-            .try_into()
-            .expect("mass window");
+        // Row r0 + j − 7 of the increment is win[j] (the padding is PROFILE_MAX rows).
+        let win: &[[f64; B]; MASS_WIN] = delta[r0..][..MASS_WIN].try_into().expect("mass window");
         let q: &mut [[f64; B]; BLOCK] = (&mut q[r0..r0 + BLOCK]).try_into().expect("block");
         let s: &mut [[f64; B]; BLOCK] = (&mut s[r0..r0 + BLOCK]).try_into().expect("block");
         let p: &mut [[f64; B]; BLOCK] = (&mut p[r0..r0 + BLOCK]).try_into().expect("block");
