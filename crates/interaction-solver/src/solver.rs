@@ -206,7 +206,7 @@ impl<'s> Simulation<'s> {
         let mut moving = lanes
             .iter()
             .flat_map(|lane| lane.f_prev.iter().map(|&(d, _)| d))
-            .fold(n..0, |r, d| r.start.min(d)..r.end.max(d + 1));
+            .fold(0..0, |r, d| cover(r, d..d + 1));
         let mut touched = 0..0;
         // The increment, padded at both ends for the band kernels: row i at i + pad.
         let pad = self.dense.pad();
@@ -264,16 +264,16 @@ impl<'s> Simulation<'s> {
             // The solve covers the moving rows and the known forces, plus its reach.
             let loaded = sparse
                 .iter()
-                .map(|&(r, _)| r)
-                .fold(moving.clone(), |m, r| m.start.min(r)..m.end.max(r + 1));
+                .fold(moving.clone(), |m, &(r, _)| cover(m, r..r + 1));
             let solve = if loaded.is_empty() {
                 0..0
             } else {
                 loaded.start.saturating_sub(reach)..(loaded.end + reach).min(n)
             };
-            for r in (touched.start..solve.start.max(touched.start))
-                .chain(solve.end.min(touched.end).max(touched.start)..touched.end)
-            {
+            // The rows the last step touched and this one does not solve are cleared.
+            let keep_start = solve.start.clamp(touched.start, touched.end);
+            let keep_end = solve.end.clamp(keep_start, touched.end);
+            for r in (touched.start..keep_start).chain(keep_end..touched.end) {
                 delta[r + pad] = [0.0; B];
             }
             touched = solve.clone();
@@ -368,11 +368,7 @@ impl<'s> Simulation<'s> {
                     for (d, c) in delta[lo + pad..hi + pad].iter_mut().zip(&correction) {
                         d[l] += c;
                     }
-                    touched = if touched.is_empty() {
-                        lo..hi
-                    } else {
-                        touched.start.min(lo)..touched.end.max(hi)
-                    };
+                    touched = cover(touched, lo..hi);
                 }
                 // Pantographs.
                 for (k, st) in lane.pstate.iter_mut().enumerate() {
@@ -751,6 +747,17 @@ impl<'s> Simulation<'s> {
             step,
             iterations: self.params.max_iterations,
         })
+    }
+}
+
+/// The smallest range holding both `a` and `b` (an empty one holds nothing).
+fn cover(a: Range<usize>, b: Range<usize>) -> Range<usize> {
+    if a.is_empty() {
+        b
+    } else if b.is_empty() {
+        a
+    } else {
+        a.start.min(b.start)..a.end.max(b.end)
     }
 }
 
