@@ -21,7 +21,7 @@ pub struct IntegrationParameters {
     pub influence_tolerance: f64,
     /// A row of the catenary is at rest when its scaled state (`ŝ`, `p̂`, both forces) is
     /// at most this (N) in every run of a batch; rows at rest beyond both ends of the moving
-    /// part are left out of the step's passes (N, ≥ 0). The default, 1e-20 N, is ten orders
+    /// part are left out of the step's passes (N, ≥ 0). The default, 1e-20 N, is many orders
     /// of magnitude below the rounding noise of the wire's static forces, so leaving them
     /// out changes nothing measurable, while the line ahead of the wave front costs
     /// nothing; 0 keeps only exact zeros out.

@@ -41,10 +41,23 @@ fn rows_at_rest_are_left_out_without_changing_the_run() {
     assert!(share < 0.5, "passes covered {share} of the rows");
     assert!(exact.stats.rows_updated > default.stats.rows_updated);
     let peak = exact.contacts[0].force.iter().copied().fold(0.0, f64::max);
-    // The runs part at one rounding unit of a gap (after 160 steps here), which the
-    // contact then amplifies, as between the fast and the reference paths: 1e-9 of the
-    // peak force is 60 times what is seen.
+    // The runs part at one rounding unit of a gap, which the contact then amplifies, as
+    // between the fast and the reference paths; 1e-9 of the peak force is far above what
+    // is seen (printed with --nocapture).
     assert!(exact.contacts[0].force.iter().all(|f| *f > 0.0));
+    let diff: Vec<f64> = default.contacts[0]
+        .force
+        .iter()
+        .zip(&exact.contacts[0].force)
+        .map(|(a, b)| (a - b).abs())
+        .collect();
+    eprintln!(
+        "passes covered {share:.3} of the rows ({:.3} with exact zeros only); contact \
+         forces part at step {:?} and differ by at most {:.2e} of the peak",
+        exact.stats.rows_updated as f64 / all_rows as f64,
+        diff.iter().position(|d| *d > 0.0),
+        diff.iter().copied().fold(0.0, f64::max) / peak
+    );
     for (a, b) in default.contacts[0]
         .force
         .iter()
