@@ -1,0 +1,136 @@
+//! The trace of the stagger in the strip accelerations (paper Section 3, Figs. 5–8), end
+//! to end: the catenary, the flexible-strip pantograph and the solver give accelerations
+//! whose `Rt_stag` follows the contact wire's lateral position.
+//!
+//! Two checks that do not depend on tuned thresholds alone:
+//! - mirror symmetry: the pantograph is symmetric, so mirroring the stagger (y → −y) swaps
+//!   its left and right sensors exactly, up to rounding;
+//! - the paper's finding (Fig. 8(c)): `Rt_stag` over 5 m windows is "almost directly
+//!   proportional to the contact wire lateral position", so its correlation with the
+//!   stagger at the window centres is close to 1, and its sign says which side the wire is
+//!   on (the sensor the wire moves toward sees more power). The paper's three speeds are
+//!   run; the trace is weaker at 100 km/h, as in its Fig. 17.
+//!
+//! `cargo test -p panhead --test stagger_trace -- --nocapture` prints the figures.
+
+use panhead_interaction_solver::{
+    IntegrationParameters, LineGeometry, PantographRun, RunOutput, Simulation,
+};
+use panhead_ocl_model::{Catenary, CatenaryConfig, StaggerConfig, StaggerGeometry};
+use panhead_pantograph::{FlexibleConfig, FlexiblePantograph};
+use panhead_wavelet::{rt_stag, MorletCwt, MovingWindow, Padding, ScaleBand};
+
+const SPANS: usize = 6;
+const START: f64 = 5.0;
+
+/// One run of the paper's pantograph on a stagger of `sign`·0.2 m.
+fn run(cat: &Catenary, stagger: &StaggerGeometry, sign: f64, speed_kmh: f64) -> RunOutput {
+    let panto = FlexiblePantograph::new(&FlexibleConfig::default()).unwrap();
+    let lateral = |x: f64| sign * stagger.lateral_at(x);
+    let geometry = LineGeometry {
+        lateral: &lateral,
+        wear: &|_| 0.0,
+    };
+    let end = 55.0 * SPANS as f64 - START;
+    let mut sim = Simulation::new(cat, IntegrationParameters::default()).unwrap();
+    let run = [PantographRun {
+        model: &panto,
+        start: START,
+        speed_kmh,
+    }];
+    sim.run(&run, &geometry, (end - START) / (speed_kmh / 3.6))
+        .unwrap()
+}
+
+fn sensor<'a>(out: &'a RunOutput, name: &str) -> &'a panhead_interaction_solver::SensorTrace {
+    out.sensors
+        .iter()
+        .find(|s| s.name == name)
+        .unwrap_or_else(|| panic!("sensor {name}"))
+}
+
+fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        sab += (x - ma) * (y - mb);
+        saa += (x - ma) * (x - ma);
+        sbb += (y - mb) * (y - mb);
+    }
+    sab / (saa * sbb).sqrt()
+}
+
+/// The mirror difference relative to the peak, the correlation of `Rt_stag` with the
+/// stagger, and the windows with the right sign out of those with |y| > 0.1 m.
+fn trace(speed_kmh: f64) -> (f64, f64, usize, usize) {
+    let mut config = CatenaryConfig::default();
+    config.geometry.spans = SPANS;
+    let cat = Catenary::new(&config).unwrap();
+    let supports: Vec<f64> = cat.supports().iter().map(|s| s.x).collect();
+    let stagger = StaggerGeometry::new(&StaggerConfig::default(), &supports, &[], &[]).unwrap();
+    let out = run(&cat, &stagger, 1.0, speed_kmh);
+    let mirrored = run(&cat, &stagger, -1.0, speed_kmh);
+
+    // Mirror symmetry: right under +y is left under −y.
+    let (right, left) = (sensor(&out, "leading_right"), sensor(&out, "leading_left"));
+    let peak = right
+        .acceleration
+        .iter()
+        .fold(0.0f64, |m, a| m.max(a.abs()));
+    let mirror = sensor(&mirrored, "leading_left")
+        .acceleration
+        .iter()
+        .zip(&right.acceleration)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    // Rt_stag over the paper's 5 m windows (75 % overlap), 5–50 Hz, away from the first
+    // and the last span (where the run starts and ends).
+    let dt = out.dt;
+    let n = right.acceleration.len();
+    let mut cwt = MorletCwt::new(n, dt, &ScaleBand::default(), Padding::Minimal).unwrap();
+    let sawp_r = cwt.sawp(&right.acceleration).unwrap();
+    let sawp_l = cwt.sawp(&left.acceleration).unwrap();
+    let window = MovingWindow::default();
+    let (from, to) = (55.0, 55.0 * (SPANS - 1) as f64);
+    let wr = window.apply(&right.x, &sawp_r, from, to).unwrap();
+    let wl = window.apply(&left.x, &sawp_l, from, to).unwrap();
+    let rt = rt_stag(&wr.mean, &wl.mean).unwrap();
+    let lateral: Vec<f64> = wr.centre.iter().map(|&x| stagger.lateral_at(x)).collect();
+    let r = correlation(&rt, &lateral);
+    // Where the wire is on the right, the right sensor sees more power.
+    let (mut agree, mut count) = (0, 0);
+    for (v, y) in rt.iter().zip(&lateral) {
+        if y.abs() > 0.1 {
+            count += 1;
+            if v.signum() == y.signum() {
+                agree += 1;
+            }
+        }
+    }
+    (mirror / peak, r, agree, count)
+}
+
+#[test]
+fn strip_accelerations_carry_the_stagger() {
+    let all: Vec<_> = [100.0, 200.0, 300.0].map(|v| (v, trace(v))).into();
+    for &(speed, (mirror, r, agree, count)) in &all {
+        println!(
+            "{speed} km/h: mirror difference {mirror:.1e} of the peak; Rt_stag's correlation with the stagger {r:.3}, sign right in {agree} of {count} windows with |y| > 0.1 m"
+        );
+    }
+    // The trace is weaker at 100 km/h, as in the paper's Fig. 17 (measured: 0.80, and the
+    // sign right in 80 of 89 windows; 0.97 and all of them at 200 and 300 km/h).
+    for (speed, (mirror, r, agree, count)) in all {
+        let (min_r, min_share) = if speed < 150.0 {
+            (0.7, 0.85)
+        } else {
+            (0.9, 1.0)
+        };
+        assert!(mirror <= 1e-7, "{speed} km/h: mirror difference {mirror}");
+        assert!(r > min_r, "{speed} km/h: correlation {r}");
+        assert!(
+            agree as f64 >= min_share * count as f64,
+            "{speed} km/h: sign right in {agree} of {count}"
+        );
+    }
+}
