@@ -14,35 +14,58 @@
 //! `cargo test -p panhead --test stagger_trace -- --nocapture` prints the figures.
 
 use panhead_interaction_solver::{
-    IntegrationParameters, LineGeometry, PantographRun, RunOutput, Simulation,
+    IntegrationParameters, LineGeometry, PantographRun, RunOutput, SensorTrace, Simulation,
 };
 use panhead_ocl_model::{Catenary, CatenaryConfig, StaggerConfig, StaggerGeometry};
 use panhead_pantograph::{FlexibleConfig, FlexiblePantograph};
 use panhead_wavelet::{rt_stag, MorletCwt, MovingWindow, Padding, ScaleBand};
 
 const SPANS: usize = 6;
-const START: f64 = 5.0;
+/// Distance (m) of the pantograph's start from the first support and of its end from the
+/// last.
+const MARGIN: f64 = 5.0;
 
-/// One run of the paper's pantograph on a stagger of `sign`·0.2 m.
-fn run(cat: &Catenary, stagger: &StaggerGeometry, sign: f64, speed_kmh: f64) -> RunOutput {
-    let panto = FlexiblePantograph::new(&FlexibleConfig::default()).unwrap();
-    let lateral = |x: f64| sign * stagger.lateral_at(x);
-    let geometry = LineGeometry {
-        lateral: &lateral,
-        wear: &|_| 0.0,
-    };
-    let end = 55.0 * SPANS as f64 - START;
-    let mut sim = Simulation::new(cat, IntegrationParameters::default()).unwrap();
-    let run = [PantographRun {
-        model: &panto,
-        start: START,
-        speed_kmh,
-    }];
-    sim.run(&run, &geometry, (end - START) / (speed_kmh / 3.6))
-        .unwrap()
+/// The line, its zig-zag (±0.2 m, no randomness) and a simulation on it: `K_int` depends
+/// on Δt only, so all speeds share it.
+struct Line<'c> {
+    supports: Vec<f64>,
+    stagger: StaggerGeometry,
+    sim: Simulation<'c>,
 }
 
-fn sensor<'a>(out: &'a RunOutput, name: &str) -> &'a panhead_interaction_solver::SensorTrace {
+impl<'c> Line<'c> {
+    fn new(cat: &'c Catenary) -> Self {
+        let supports: Vec<f64> = cat.supports().iter().map(|s| s.x).collect();
+        let stagger = StaggerGeometry::new(&StaggerConfig::default(), &supports, &[], &[]).unwrap();
+        let sim = Simulation::new(cat, IntegrationParameters::default()).unwrap();
+        Self {
+            supports,
+            stagger,
+            sim,
+        }
+    }
+
+    /// One run of the paper's pantograph on the stagger times `sign`.
+    fn run(&mut self, sign: f64, speed_kmh: f64) -> RunOutput {
+        let panto = FlexiblePantograph::new(&FlexibleConfig::default()).unwrap();
+        let stagger = &self.stagger;
+        let lateral = |x: f64| sign * stagger.lateral_at(x);
+        let geometry = LineGeometry {
+            lateral: &lateral,
+            wear: &|_| 0.0,
+        };
+        let (first, last) = (self.supports[0], self.supports[self.supports.len() - 1]);
+        let run = [PantographRun {
+            model: &panto,
+            start: first + MARGIN,
+            speed_kmh,
+        }];
+        let duration = (last - first - 2.0 * MARGIN) / (speed_kmh / 3.6);
+        self.sim.run(&run, &geometry, duration).unwrap()
+    }
+}
+
+fn sensor<'a>(out: &'a RunOutput, name: &str) -> &'a SensorTrace {
     out.sensors
         .iter()
         .find(|s| s.name == name)
@@ -63,14 +86,9 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
 
 /// The mirror difference relative to the peak, the correlation of `Rt_stag` with the
 /// stagger, and the windows with the right sign out of those with |y| > 0.1 m.
-fn trace(speed_kmh: f64) -> (f64, f64, usize, usize) {
-    let mut config = CatenaryConfig::default();
-    config.geometry.spans = SPANS;
-    let cat = Catenary::new(&config).unwrap();
-    let supports: Vec<f64> = cat.supports().iter().map(|s| s.x).collect();
-    let stagger = StaggerGeometry::new(&StaggerConfig::default(), &supports, &[], &[]).unwrap();
-    let out = run(&cat, &stagger, 1.0, speed_kmh);
-    let mirrored = run(&cat, &stagger, -1.0, speed_kmh);
+fn trace(line: &mut Line<'_>, speed_kmh: f64) -> (f64, f64, usize, usize) {
+    let out = line.run(1.0, speed_kmh);
+    let mirrored = line.run(-1.0, speed_kmh);
 
     // Mirror symmetry: right under +y is left under −y.
     let (right, left) = (sensor(&out, "leading_right"), sensor(&out, "leading_left"));
@@ -91,11 +109,15 @@ fn trace(speed_kmh: f64) -> (f64, f64, usize, usize) {
     let sawp_r = cwt.sawp(&right.acceleration).unwrap();
     let sawp_l = cwt.sawp(&left.acceleration).unwrap();
     let window = MovingWindow::default();
-    let (from, to) = (55.0, 55.0 * (SPANS - 1) as f64);
+    let (from, to) = (line.supports[1], line.supports[SPANS - 1]);
     let wr = window.apply(&right.x, &sawp_r, from, to).unwrap();
     let wl = window.apply(&left.x, &sawp_l, from, to).unwrap();
     let rt = rt_stag(&wr.mean, &wl.mean).unwrap();
-    let lateral: Vec<f64> = wr.centre.iter().map(|&x| stagger.lateral_at(x)).collect();
+    let lateral: Vec<f64> = wr
+        .centre
+        .iter()
+        .map(|&x| line.stagger.lateral_at(x))
+        .collect();
     let r = correlation(&rt, &lateral);
     // Where the wire is on the right, the right sensor sees more power.
     let (mut agree, mut count) = (0, 0);
@@ -112,7 +134,13 @@ fn trace(speed_kmh: f64) -> (f64, f64, usize, usize) {
 
 #[test]
 fn strip_accelerations_carry_the_stagger() {
-    let all: Vec<_> = [100.0, 200.0, 300.0].map(|v| (v, trace(v))).into();
+    let mut config = CatenaryConfig::default();
+    config.geometry.spans = SPANS;
+    let cat = Catenary::new(&config).unwrap();
+    let mut line = Line::new(&cat);
+    let all: Vec<_> = [100.0, 200.0, 300.0]
+        .map(|v| (v, trace(&mut line, v)))
+        .into();
     for &(speed, (mirror, r, agree, count)) in &all {
         println!(
             "{speed} km/h: mirror difference {mirror:.1e} of the peak; Rt_stag's correlation with the stagger {r:.3}, sign right in {agree} of {count} windows with |y| > 0.1 m"
