@@ -1,4 +1,4 @@
-//! End-to-end checks of `panhead ml cv | train | predict` and their `--json` contract.
+//! End-to-end checks of `panhead ml cv | train | predict | score` and their `--json` contract.
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -182,16 +182,144 @@ fn train_then_predict_round_trips() {
         / truth.len() as f64;
     assert!(err.sqrt() < 0.2, "in-sample rmse {}", err.sqrt());
 
-    // Data with other columns is refused with the two lists.
+    // Columns are read by name: another order gives the same predictions...
+    let shuffled = d.join("shuffled.csv");
+    let text: String = std::fs::read_to_string(&reg)
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            format!("{},{},{},{}\n", c[3], c[2], c[0], c[1])
+        })
+        .collect();
+    std::fs::write(&shuffled, text).unwrap();
+    let out2 = d.join("pred2.csv");
+    let o = predict(&model, &shuffled, &out2);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(&out).unwrap(), std::fs::read(&out2).unwrap());
+    // ...and a missing feature is refused, naming it and the columns found.
     let wrong = d.join("wrong.csv");
-    std::fs::write(&wrong, "a,c,b\n1,2,3\n").unwrap();
+    std::fs::write(&wrong, "a,c\n1,2\n").unwrap();
     let o = predict(&model, &wrong, &out);
     assert_eq!(o.status.code(), Some(2));
     let msg = String::from_utf8_lossy(&o.stderr);
     assert!(
-        msg.contains("feature mismatch") && msg.contains("[a,b,c]"),
+        msg.contains("no column `b`") && msg.contains("a,c"),
         "{msg}"
     );
+}
+
+/// Splits `path` (header + rows) into the first `n` rows and the rest.
+fn split_rows(path: &Path, n: usize) -> (PathBuf, PathBuf) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let rows: Vec<&str> = lines.collect();
+    let write = |name: &str, rows: &[&str]| {
+        let p = path.with_file_name(name);
+        std::fs::write(&p, format!("{header}\n{}\n", rows.join("\n"))).unwrap();
+        p
+    };
+    (write("fit.csv", &rows[..n]), write("held.csv", &rows[n..]))
+}
+
+#[test]
+fn score_measures_a_saved_model_on_held_out_rows() {
+    let d = dir("score");
+    for (drop, target, task) in [(4, "y", "regression"), (3, "label", "classification")] {
+        let (fit, held) = split_rows(&table_without(&d, 240, drop), 160);
+        let model = d.join(format!("{task}.json"));
+        run_json(&[
+            "ml",
+            "train",
+            "--data",
+            fit.to_str().unwrap(),
+            "--target",
+            target,
+            "--task",
+            task,
+            "--ignore",
+            "c",
+            "--save",
+            model.to_str().unwrap(),
+        ]);
+        let saved: Value = serde_json::from_slice(&std::fs::read(&model).unwrap()).unwrap();
+        assert_eq!(
+            saved["features"],
+            serde_json::json!(["a", "b"]),
+            "c ignored"
+        );
+        let o = panhead(&[
+            "ml",
+            "score",
+            "--model",
+            model.to_str().unwrap(),
+            "--data",
+            held.to_str().unwrap(),
+            "--json",
+        ]);
+        let v = json_of(&o);
+        assert_eq!(v["rows"], 80);
+        if task == "regression" {
+            assert_keys(&v, &["task", "target", "rows", "rmse", "rmse_ci95"]);
+            assert!(v["rmse"].as_f64().unwrap() < 0.2, "{v}");
+        } else {
+            assert_keys(
+                &v,
+                &[
+                    "aucpr",
+                    "aucpr_ci95",
+                    "baseline",
+                    "average_precision",
+                    "auc",
+                    "f1",
+                    "f2",
+                    "f1_threshold",
+                    "f2_threshold",
+                    "confusion_f1",
+                    "confusion_f2",
+                    "threshold",
+                    "confusion",
+                ],
+            );
+            let c = &v["confusion"];
+            let total: u64 = ["tn", "fp", "fn", "tp"]
+                .iter()
+                .map(|k| c[k].as_u64().unwrap())
+                .sum();
+            assert_eq!(total, 80);
+            assert!(v["aucpr"].as_f64().unwrap() > v["baseline"].as_f64().unwrap());
+        }
+    }
+    // A misspelt --ignore column is an error, not silently kept as a feature.
+    let reg = table_without(&d, 60, 4);
+    let o = panhead(&[
+        "ml",
+        "cv",
+        "--data",
+        reg.to_str().unwrap(),
+        "--target",
+        "y",
+        "--task",
+        "regression",
+        "--ignore",
+        "cc",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no column `cc`"));
+    // Scoring data without the target column names it.
+    let features_only = d.join("features.csv");
+    std::fs::write(&features_only, "a,b\n0.1,0.2\n").unwrap();
+    let o = panhead(&[
+        "ml",
+        "score",
+        "--model",
+        d.join("regression.json").to_str().unwrap(),
+        "--data",
+        features_only.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("target column `y`"));
 }
 
 #[test]

@@ -4,7 +4,7 @@
 use crate::data::{Dataset, Task};
 use crate::error::{MlError, Result};
 use crate::folds::{assign_folds, split, FoldAssignment};
-use crate::metrics::{rmse, rmse_ci95, BinaryCurve, ThresholdChoice};
+use crate::metrics::{aucpr_ci95, baseline, rmse, rmse_ci95, BinaryCurve, ThresholdChoice};
 use crate::models::{Fitted, ModelSpec};
 use crate::predictor::{Predictor, TrainedModel};
 use crate::search::candidates;
@@ -130,11 +130,27 @@ pub struct RegressionMetrics {
     pub rmse_ci95: [f64; 2],
 }
 
-/// Cross-validated classification metrics of the leader.
+impl RegressionMetrics {
+    /// The metrics of predictions `p` of `y`; the CI from `resamples` bootstrap draws
+    /// seeded with `seed`.
+    pub fn of(y: &[f64], p: &[f64], resamples: usize, seed: u64) -> Self {
+        RegressionMetrics {
+            rmse: rmse(y, p),
+            rmse_ci95: rmse_ci95(y, p, resamples, seed),
+        }
+    }
+}
+
+/// Classification metrics of one set of scores: the leader's out-of-fold predictions in a
+/// [`CvReport`], a saved model's on held-out rows in a [`crate::ScoreReport`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ClassificationMetrics {
     /// Area under the PR curve, H2O's (Davis–Goadrich) interpolation.
     pub aucpr: f64,
+    /// Percentile-bootstrap CI95 of the AUC-PR, `[2.5 %, 97.5 %]`.
+    pub aucpr_ci95: [f64; 2],
+    /// Share of positive rows, the PR curve's floor.
+    pub baseline: f64,
     /// Average precision (scikit-learn's step sum).
     pub average_precision: f64,
     /// Area under the ROC curve.
@@ -145,6 +161,24 @@ pub struct ClassificationMetrics {
     pub f2: ThresholdChoice,
     /// The PR curve: `[precision, recall, threshold]` from the highest threshold down.
     pub pr_curve: Vec<[f64; 3]>,
+}
+
+impl ClassificationMetrics {
+    /// The metrics of scores `p` (probabilities of class 1) of labels `y`; the CI from
+    /// `resamples` bootstrap draws seeded with `seed`.
+    pub fn of(y: &[f64], p: &[f64], resamples: usize, seed: u64) -> Self {
+        let curve = BinaryCurve::new(y, p);
+        ClassificationMetrics {
+            aucpr: curve.aucpr(),
+            aucpr_ci95: aucpr_ci95(y, p, resamples, seed),
+            baseline: baseline(y),
+            average_precision: curve.average_precision(),
+            auc: curve.roc_auc(),
+            f1: curve.best_f(1.0),
+            f2: curve.best_f(2.0),
+            pr_curve: curve.pr_curve(),
+        }
+    }
 }
 
 /// Outcome of [`cross_validate`].
@@ -414,26 +448,23 @@ fn search(
     let lead = &scored[order[0]];
     let (regression, classification) = match task {
         Task::Regression => (
-            Some(RegressionMetrics {
-                rmse: lead.metric,
-                rmse_ci95: rmse_ci95(&data.y, &lead.oof, params.bootstrap_resamples, params.seed),
-            }),
+            Some(RegressionMetrics::of(
+                &data.y,
+                &lead.oof,
+                params.bootstrap_resamples,
+                params.seed,
+            )),
             None,
         ),
-        Task::Classification => {
-            let curve = BinaryCurve::new(&data.y, &lead.oof);
-            (
-                None,
-                Some(ClassificationMetrics {
-                    aucpr: curve.aucpr(),
-                    average_precision: curve.average_precision(),
-                    auc: curve.roc_auc(),
-                    f1: curve.best_f(1.0),
-                    f2: curve.best_f(2.0),
-                    pr_curve: curve.pr_curve(),
-                }),
-            )
-        }
+        Task::Classification => (
+            None,
+            Some(ClassificationMetrics::of(
+                &data.y,
+                &lead.oof,
+                params.bootstrap_resamples,
+                params.seed,
+            )),
+        ),
     };
     let report = CvReport {
         task,

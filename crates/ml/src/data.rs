@@ -103,6 +103,17 @@ impl Features {
             .collect();
         table.features(&keep)
     }
+
+    /// Reads the columns `names` of a CSV file, in that order (the order a saved model
+    /// reads them); other columns are left out. A missing column is an error naming it.
+    pub fn from_csv_columns(path: &Path, names: &[String]) -> Result<Self> {
+        let table = Table::read(path)?;
+        let keep = names
+            .iter()
+            .map(|n| table.column(n))
+            .collect::<Result<Vec<_>>>()?;
+        table.features(&keep)
+    }
 }
 
 /// A feature matrix with its target.
@@ -169,6 +180,18 @@ impl Dataset {
     /// is a feature. Classification targets are `0`/`1` or `healthy`/`faulty`
     /// (case-insensitive; `faulty` is class 1).
     pub fn from_csv(path: &Path, target: &str, task: Task) -> Result<Self> {
+        Self::from_csv_ignoring(path, target, task, &[])
+    }
+
+    /// As [`Dataset::from_csv`], with the columns `ignore` left out of the features (an
+    /// identifier, or another target: `run` and `st_ct` when `st_amp` is learnt). Every
+    /// name in `ignore` must be a column, so a misspelt one is not silently kept.
+    pub fn from_csv_ignoring(
+        path: &Path,
+        target: &str,
+        task: Task,
+        ignore: &[String],
+    ) -> Result<Self> {
         let table = Table::read(path)?;
         let t = table
             .header
@@ -178,7 +201,13 @@ impl Dataset {
                 target: target.into(),
                 columns: table.header.join(","),
             })?;
-        let keep: Vec<usize> = (0..table.header.len()).filter(|&j| j != t).collect();
+        let dropped = ignore
+            .iter()
+            .map(|n| table.column(n))
+            .collect::<Result<Vec<_>>>()?;
+        let keep: Vec<usize> = (0..table.header.len())
+            .filter(|&j| j != t && !dropped.contains(&j))
+            .collect();
         let x = table.features(&keep)?;
         let mut y = Vec::with_capacity(table.rows.len());
         for (r, row) in table.rows.iter().enumerate() {
@@ -299,6 +328,17 @@ impl Table {
             header,
             rows,
         })
+    }
+
+    fn column(&self, name: &str) -> Result<usize> {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| MlError::MissingColumn {
+                source_name: self.source.clone(),
+                column: name.into(),
+                columns: self.header.join(","),
+            })
     }
 
     fn features(&self, keep: &[usize]) -> Result<Features> {

@@ -27,6 +27,16 @@ pub enum MlError {
         /// The header, comma separated.
         columns: String,
     },
+    /// A column asked for (a model's feature, an ignored column) is not in the header.
+    #[error("{source_name}: no column `{column}` (columns: {columns})")]
+    MissingColumn {
+        /// Where the table came from.
+        source_name: String,
+        /// The column asked for.
+        column: String,
+        /// The header, comma separated.
+        columns: String,
+    },
     /// A feature cell is not a finite number.
     #[error("line {line}, column `{column}`: `{value}` is not a finite number")]
     NonNumeric {

@@ -16,6 +16,8 @@
 //!    predictions with a non-negative linear metalearner ([`MetaLearner`]; logit inputs for
 //!    classification), scored by cross-validating the metalearner on the same folds.
 //! 5. The leaderboard ranks everything; [`train`] refits the leader on all rows.
+//! 6. A saved model is scored on held-out rows by [`score`] (the same metrics), and its
+//!    features ranked by [`permutation_importance`].
 //!
 //! ## Conventions
 //! - Regression is ranked by RMSE (lower is better), with a seeded percentile-bootstrap
@@ -51,9 +53,11 @@ pub mod automl;
 pub mod data;
 pub mod error;
 pub mod folds;
+pub mod importance;
 pub mod metrics;
 pub mod models;
 pub mod predictor;
+pub mod score;
 pub mod search;
 pub mod stack;
 
@@ -64,7 +68,9 @@ pub use automl::{
 pub use data::{Dataset, Features, Task};
 pub use error::{MlError, Result};
 pub use folds::{assign_folds, FoldAssignment};
-pub use metrics::{rmse, rmse_ci95, BinaryCurve, Confusion, ThresholdChoice};
+pub use importance::{permutation_importance, Importance};
+pub use metrics::{aucpr_ci95, baseline, rmse, rmse_ci95, BinaryCurve, Confusion, ThresholdChoice};
 pub use models::{Fitted, GbmParams, ModelSpec, TreeParams};
 pub use predictor::{Predictor, TrainedModel};
+pub use score::{score, ScoreReport};
 pub use stack::MetaLearner;

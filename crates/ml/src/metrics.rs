@@ -40,6 +40,41 @@ pub fn rmse_ci95(y: &[f64], p: &[f64], resamples: usize, seed: u64) -> [f64; 2] 
     [percentile(&stats, 2.5), percentile(&stats, 97.5)]
 }
 
+/// Percentile-bootstrap 95 % interval of the AUC-PR ([`BinaryCurve::aucpr`]), drawn as
+/// [`rmse_ci95`] draws; a resample that holds a single class has no PR curve and is drawn
+/// again. With a single class in `y` there is nothing to resample: both ends are the
+/// whole set's AUC-PR.
+pub fn aucpr_ci95(y: &[f64], score: &[f64], resamples: usize, seed: u64) -> [f64; 2] {
+    let n = y.len();
+    let positives = y.iter().filter(|&&v| v == 1.0).count();
+    if positives == 0 || positives == n {
+        let whole = BinaryCurve::new(y, score).aucpr();
+        return [whole, whole];
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (mut ys, mut ss) = (vec![0.0; n], vec![0.0; n]);
+    let mut stats = Vec::with_capacity(resamples);
+    while stats.len() < resamples {
+        for k in 0..n {
+            let i = rng.gen_range(0..n);
+            ys[k] = y[i];
+            ss[k] = score[i];
+        }
+        let pos = ys.iter().filter(|&&v| v == 1.0).count();
+        if pos > 0 && pos < n {
+            stats.push(BinaryCurve::new(&ys, &ss).aucpr());
+        }
+    }
+    stats.sort_by(f64::total_cmp);
+    [percentile(&stats, 2.5), percentile(&stats, 97.5)]
+}
+
+/// Share of positive rows: the precision of calling every row positive, the floor of a
+/// PR curve (paper Eq. 25).
+pub fn baseline(y: &[f64]) -> f64 {
+    y.iter().filter(|&&v| v == 1.0).count() as f64 / y.len().max(1) as f64
+}
+
 /// A 2×2 confusion matrix (counts).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Confusion {

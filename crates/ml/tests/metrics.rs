@@ -2,7 +2,7 @@
 //! fixtures/make_metric_fixtures.py), and the bootstrap CI's coverage.
 
 use panhead_ml::metrics::percentile;
-use panhead_ml::{rmse, rmse_ci95, BinaryCurve};
+use panhead_ml::{aucpr_ci95, baseline, rmse, rmse_ci95, BinaryCurve};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::Value;
@@ -119,4 +119,50 @@ fn bootstrap_is_seeded() {
     let p = vec![0.1; 50];
     assert_eq!(rmse_ci95(&y, &p, 500, 9), rmse_ci95(&y, &p, 500, 9));
     assert_ne!(rmse_ci95(&y, &p, 500, 9), rmse_ci95(&y, &p, 500, 10));
+}
+
+/// Scores of `n` rows: class 1 with probability `rate`, its score shifted by `shift` σ.
+fn shifted_scores(n: usize, rate: f64, shift: f64, rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>) {
+    let mut y = Vec::with_capacity(n);
+    let mut s = Vec::with_capacity(n);
+    for _ in 0..n {
+        let pos = rng.gen::<f64>() < rate;
+        let e: f64 = (0..12).map(|_| rng.gen::<f64>()).sum::<f64>() - 6.0;
+        y.push(f64::from(u8::from(pos)));
+        s.push(e + if pos { shift } else { 0.0 });
+    }
+    (y, s)
+}
+
+#[test]
+fn aucpr_ci95_covers_the_population_value() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    // The population's AUC-PR, from a sample large enough that its own error is ≪ the CIs.
+    let (y, s) = shifted_scores(400_000, 0.1, 2.0, &mut rng);
+    let truth = BinaryCurve::new(&y, &s).aucpr();
+    let trials = 100;
+    let mut covered = 0;
+    for t in 0..trials {
+        let (y, s) = shifted_scores(500, 0.1, 2.0, &mut rng);
+        let [lo, hi] = aucpr_ci95(&y, &s, 400, t);
+        let a = BinaryCurve::new(&y, &s).aucpr();
+        assert!(lo <= a && a <= hi, "the interval holds the point estimate");
+        if lo <= truth && truth <= hi {
+            covered += 1;
+        }
+    }
+    let rate = covered as f64 / trials as f64;
+    assert!((0.85..=1.0).contains(&rate), "coverage {rate}");
+    assert!((baseline(&y) - 0.1).abs() < 0.002);
+}
+
+#[test]
+fn aucpr_ci95_is_seeded_and_handles_one_class() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let (y, s) = shifted_scores(200, 0.2, 1.0, &mut rng);
+    assert_eq!(aucpr_ci95(&y, &s, 300, 1), aucpr_ci95(&y, &s, 300, 1));
+    assert_ne!(aucpr_ci95(&y, &s, 300, 1), aucpr_ci95(&y, &s, 300, 2));
+    // A single class has nothing to resample: no endless loop, the whole set's value.
+    let ones = vec![1.0; 10];
+    assert_eq!(aucpr_ci95(&ones, &s[..10], 300, 1), [1.0, 1.0]);
 }

@@ -1,11 +1,12 @@
-//! `panhead ml cv | train | predict`.
+//! `panhead ml cv | train | predict | score`.
 
 use crate::error::CliError;
 use crate::output::Out;
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use panhead_ml::{
-    AutoMlParams, CvReport, Dataset, Features, FoldAssignment, Progress, Task, TrainedModel,
+    AutoMlParams, ClassificationMetrics, CvReport, Dataset, Features, FoldAssignment, Progress,
+    Task, TrainedModel,
 };
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -24,12 +25,34 @@ pub enum MlCommand {
         #[arg(long)]
         save: PathBuf,
     },
+    /// Score a saved model on labelled held-out rows: the metrics `ml cv` gives (RMSE with
+    /// CI95; or AUC-PR with CI95, baseline, F1/F2-optimal thresholds) and, for a
+    /// classifier, the confusion matrix at the model's own threshold.
+    Score {
+        /// A model saved by `panhead ml train`.
+        #[arg(long)]
+        model: PathBuf,
+        /// CSV holding the model's feature columns (by name, any order; other columns are
+        /// left out) and its target column.
+        #[arg(long)]
+        data: PathBuf,
+        /// Seed of the bootstrap CIs.
+        #[arg(long, default_value_t = 42)]
+        seed: u64,
+        /// Print one JSON object: `{task, target, rows, rmse, rmse_ci95}` (regression) or
+        /// `{task, target, rows, aucpr, aucpr_ci95, baseline, average_precision, auc, f1,
+        /// f2, f1_threshold, f2_threshold, confusion_f1, confusion_f2, threshold,
+        /// confusion}` (classification; `threshold` and `confusion` are the model's own).
+        #[arg(long)]
+        json: bool,
+    },
     /// Predict with a saved model; writes one row per input row.
     Predict {
         /// A model saved by `panhead ml train`.
         #[arg(long)]
         model: PathBuf,
-        /// CSV with the model's feature columns, in order (a target column is ignored).
+        /// CSV holding the model's feature columns (by name, any order; other columns are
+        /// left out).
         #[arg(long)]
         data: PathBuf,
         /// Output CSV: `prediction` (regression) or `probability,label` (classification).
@@ -47,6 +70,10 @@ pub struct SearchArgs {
     /// Target column.
     #[arg(long)]
     target: String,
+    /// Columns that are not features, comma separated (e.g. `run,st_ct` for a dataset's
+    /// table3.csv when learning `st_amp`).
+    #[arg(long, value_delimiter = ',')]
+    ignore: Vec<String>,
     /// `regression` or `classification` (target 0/1 or healthy/faulty).
     #[arg(long)]
     task: Task,
@@ -87,6 +114,12 @@ pub fn run(cmd: MlCommand, out: &mut Out) -> Result<bool, CliError> {
                 out.line(format_args!("saved {} to {}", model.leader, save.display()))?;
             }
         }
+        MlCommand::Score {
+            model,
+            data,
+            seed,
+            json,
+        } => score(&model, &data, seed, json, out)?,
         MlCommand::Predict {
             model,
             data,
@@ -97,7 +130,7 @@ pub fn run(cmd: MlCommand, out: &mut Out) -> Result<bool, CliError> {
 }
 
 fn load(args: &SearchArgs) -> Result<(Dataset, AutoMlParams), CliError> {
-    let data = Dataset::from_csv(&args.data, &args.target, args.task)?;
+    let data = Dataset::from_csv_ignoring(&args.data, &args.target, args.task, &args.ignore)?;
     let params = AutoMlParams {
         folds: args.folds,
         fold_assignment: args.fold_assignment,
@@ -134,6 +167,98 @@ fn with_progress<T>(
     Ok(out?)
 }
 
+/// Reads the model's features and target from `path`.
+pub fn held_out(model: &TrainedModel, path: &Path) -> Result<Dataset, CliError> {
+    let x = Features::from_csv_columns(path, &model.features)?;
+    let y = Dataset::from_csv(path, &model.target, model.task)?.y;
+    Ok(Dataset::new(x, y, &model.target, model.task)?)
+}
+
+fn score(
+    model: &Path,
+    data: &Path,
+    seed: u64,
+    as_json: bool,
+    out: &mut Out,
+) -> Result<(), CliError> {
+    let model = TrainedModel::load(model)?;
+    let data = held_out(&model, data)?;
+    let s = panhead_ml::score(
+        &model,
+        &data,
+        AutoMlParams::default().bootstrap_resamples,
+        seed,
+    )?;
+    if as_json {
+        let mut obj = json!({"task": s.task, "target": s.target, "rows": s.rows});
+        if let Some(m) = &s.regression {
+            obj["rmse"] = json!(m.rmse);
+            obj["rmse_ci95"] = json!(m.rmse_ci95);
+        }
+        if let Some(m) = &s.classification {
+            classification_json(&mut obj, m);
+        }
+        if let Some((t, c)) = &s.at_model_threshold {
+            obj["threshold"] = json!(t);
+            obj["confusion"] = json!(c);
+        }
+        return out.json(&obj);
+    }
+    out.line(format_args!(
+        "{} rows scored with {} (target {})",
+        s.rows, model.leader, s.target
+    ))?;
+    if let Some(m) = &s.regression {
+        out.line(format_args!(
+            "RMSE {:.5}, CI95 [{:.5}, {:.5}]",
+            m.rmse, m.rmse_ci95[0], m.rmse_ci95[1]
+        ))?;
+    }
+    if let Some(m) = &s.classification {
+        print_classification("", m, out)?;
+    }
+    if let Some((t, c)) = &s.at_model_threshold {
+        out.line(format_args!(
+            "at the model's threshold {t:.4}: TN {} FP {} FN {} TP {}",
+            c.tn, c.fp, c.fn_, c.tp
+        ))?;
+    }
+    Ok(())
+}
+
+fn classification_json(obj: &mut Value, m: &ClassificationMetrics) {
+    obj["aucpr"] = json!(m.aucpr);
+    obj["aucpr_ci95"] = json!(m.aucpr_ci95);
+    obj["baseline"] = json!(m.baseline);
+    obj["average_precision"] = json!(m.average_precision);
+    obj["auc"] = json!(m.auc);
+    obj["f1"] = json!(m.f1.score);
+    obj["f2"] = json!(m.f2.score);
+    obj["f1_threshold"] = json!(m.f1.threshold);
+    obj["f2_threshold"] = json!(m.f2.threshold);
+    obj["confusion_f1"] = json!(m.f1.confusion);
+    obj["confusion_f2"] = json!(m.f2.confusion);
+}
+
+fn print_classification(
+    prefix: &str,
+    m: &ClassificationMetrics,
+    out: &mut Out,
+) -> Result<(), CliError> {
+    out.line(format_args!(
+        "{prefix}AUC-PR {:.5}, CI95 [{:.5}, {:.5}], baseline {:.4}, average precision {:.5}, ROC AUC {:.5}",
+        m.aucpr, m.aucpr_ci95[0], m.aucpr_ci95[1], m.baseline, m.average_precision, m.auc
+    ))?;
+    for (name, t) in [("F1", &m.f1), ("F2", &m.f2)] {
+        let c = t.confusion;
+        out.line(format_args!(
+            "max {name} {:.4} at threshold {:.4}: TN {} FP {} FN {} TP {}",
+            t.score, t.threshold, c.tn, c.fp, c.fn_, c.tp
+        ))?;
+    }
+    Ok(())
+}
+
 fn print_report(r: &CvReport, as_json: bool, out: &mut Out) -> Result<(), CliError> {
     if as_json {
         let board: Vec<Value> = r
@@ -157,15 +282,7 @@ fn print_report(r: &CvReport, as_json: bool, out: &mut Out) -> Result<(), CliErr
             obj["rmse_ci95"] = json!(m.rmse_ci95);
         }
         if let Some(m) = &r.classification {
-            obj["aucpr"] = json!(m.aucpr);
-            obj["average_precision"] = json!(m.average_precision);
-            obj["auc"] = json!(m.auc);
-            obj["f1"] = json!(m.f1.score);
-            obj["f2"] = json!(m.f2.score);
-            obj["f1_threshold"] = json!(m.f1.threshold);
-            obj["f2_threshold"] = json!(m.f2.threshold);
-            obj["confusion_f1"] = json!(m.f1.confusion);
-            obj["confusion_f2"] = json!(m.f2.confusion);
+            classification_json(&mut obj, m);
         }
         out.json(&obj)?;
         return Ok(());
@@ -205,24 +322,14 @@ fn print_report(r: &CvReport, as_json: bool, out: &mut Out) -> Result<(), CliErr
         ))?;
     }
     if let Some(m) = &r.classification {
-        out.line(format_args!(
-            "CV AUC-PR {:.5}, average precision {:.5}, ROC AUC {:.5}",
-            m.aucpr, m.average_precision, m.auc
-        ))?;
-        for (name, t) in [("F1", &m.f1), ("F2", &m.f2)] {
-            let c = t.confusion;
-            out.line(format_args!(
-                "max {name} {:.4} at threshold {:.4}: TN {} FP {} FN {} TP {}",
-                t.score, t.threshold, c.tn, c.fp, c.fn_, c.tp
-            ))?;
-        }
+        print_classification("CV ", m, out)?;
     }
     Ok(())
 }
 
 fn predict(model: &Path, data: &Path, out: &Path) -> Result<(), CliError> {
     let model = TrainedModel::load(model)?;
-    let x = Features::from_csv(data, Some(&model.target))?;
+    let x = Features::from_csv_columns(data, &model.features)?;
     let p = model.predict(&x)?;
     let mut text = String::new();
     match (model.task, model.threshold) {
