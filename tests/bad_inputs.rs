@@ -279,6 +279,43 @@ const CASES: &[Case] = &[
         needle: "st_amp",
         no_output: Some("sim2"),
     },
+    // `panhead reproduce`: the profile is checked before any folder is made.
+    Case {
+        files: &[("rp1.toml", "name = \"x\"\nfoo = 1\n")],
+        args: &["reproduce", "--config", "{d}/rp1.toml", "--out", "{d}/rp1"],
+        needle: "foo",
+        no_output: Some("rp1"),
+    },
+    Case {
+        files: &[("rp2.toml", "folds = 1\n")],
+        args: &["reproduce", "--config", "{d}/rp2.toml", "--out", "{d}/rp2"],
+        needle: "`folds` = 1",
+        no_output: Some("rp2"),
+    },
+    Case {
+        files: &[("rp3.toml", "[runs]\nsc1 = 2\nsc2 = 2\nsc3 = 1\n")],
+        args: &["reproduce", "--config", "{d}/rp3.toml", "--out", "{d}/rp3"],
+        needle: "runs.sc1",
+        no_output: Some("rp3"),
+    },
+    Case {
+        files: &[("rp4.toml", "speeds_kmh = [100.0, 0.0]\n")],
+        args: &["reproduce", "--config", "{d}/rp4.toml", "--out", "{d}/rp4"],
+        needle: "speeds_kmh",
+        no_output: Some("rp4"),
+    },
+    Case {
+        files: &[],
+        args: &["reproduce", "--profile", "huge", "--out", "{d}/rp5"],
+        needle: "smoke, quick or paper",
+        no_output: Some("rp5"),
+    },
+    Case {
+        files: &[("held.csv", "a,y\n1,2\n")],
+        args: &["ml", "score", "--model", "{d}/no-model.json", "--data", "{d}/held.csv"],
+        needle: "no-model.json",
+        no_output: None,
+    },
 ];
 
 fn expand(arg: &str, d: &Path) -> String {

@@ -55,6 +55,6 @@ pub use simulation::{
     StudySetup,
 };
 pub use trends::{
-    measure, validate_stagger, StaggerReport, StaggerValidation, TraceMeasures, TrendCheck,
+    measure, speed_sweep, validate_stagger, StaggerReport, StaggerValidation, TraceMeasures, TrendCheck,
     TrendSeries,
 };

@@ -249,21 +249,88 @@ fn linear_r2(x: &[f64], y: &[f64]) -> f64 {
     correlation(x, y).powi(2)
 }
 
+/// Runs `cases` (each with its nominal stagger) on `line` and measures their traces.
+fn run_measured(
+    config: &StaggerValidation,
+    line: &Line,
+    cases: &[(RunCase, StaggerConfig)],
+    threads: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<TraceMeasures>, DatasetError> {
+    let runs: Vec<RunCase> = cases.iter().map(|(c, _)| c.clone()).collect();
+    let detection = DetectionConfig {
+        spacing: config.processing.window.hop(),
+        ..DetectionConfig::default()
+    };
+    let section = line.section();
+    let consume = |i: usize, out| {
+        let mut processor = Processor::new(config.processing)?;
+        let w = processor.process(&out, 0, section)?;
+        measure(&w, line, &cases[i].1, &runs[i].stagger, &detection)
+    };
+    run_cases(
+        line,
+        IntegrationParameters::default(),
+        &runs,
+        threads,
+        &consume,
+        progress,
+    )
+}
+
+/// Fig. 18's sweep alone: the measures of a centred 0.2 m stagger at each of `config`'s
+/// `sweep_speeds`, in order (no randomness; what `validate stagger` checks Fig. 18b on).
+pub fn speed_sweep(
+    config: &StaggerValidation,
+    threads: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<TraceMeasures>, DatasetError> {
+    check_speeds(&config.sweep_speeds)?;
+    let line = Line::new(&config.line)?;
+    let st = StaggerConfig {
+        amplitude: 0.2,
+        centre: 0.0,
+        first_right: true,
+    };
+    let stagger = StaggerGeometry::new(&st, line.supports(), &[], &[])?;
+    let cases: Vec<(RunCase, StaggerConfig)> = config
+        .sweep_speeds
+        .iter()
+        .map(|&speed_kmh| {
+            (
+                RunCase {
+                    speed_kmh,
+                    pantograph: config.pantograph.clone(),
+                    stagger: stagger.clone(),
+                    wear: None,
+                },
+                st.clone(),
+            )
+        })
+        .collect();
+    run_measured(config, &line, &cases, threads, progress)
+}
+
+fn check_speeds(speeds: &[f64]) -> Result<(), DatasetError> {
+    for &v in speeds {
+        if !(v > 0.0 && v.is_finite()) {
+            return Err(DatasetError::InvalidParameter {
+                field: "sweep_speeds".into(),
+                value: v,
+                allowed: "finite and > 0 km/h".into(),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Runs every case of `config` on `threads` threads and returns the checks.
 pub fn validate_stagger(
     config: &StaggerValidation,
     threads: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<StaggerReport, DatasetError> {
-    for &v in &config.sweep_speeds {
-        if !(v > 0.0) {
-            return Err(DatasetError::InvalidParameter {
-                field: "sweep_speeds".into(),
-                value: v,
-                allowed: "> 0 km/h".into(),
-            });
-        }
-    }
+    check_speeds(&config.sweep_speeds)?;
     let line = Line::new(&config.line)?;
     let nominal = |amplitude: f64, centre: f64| StaggerConfig {
         amplitude,
@@ -309,25 +376,7 @@ pub fn validate_stagger(
         p.lumped.k3 = 4.0 * k;
         cases.push(case(v, p, nominal(0.2, 0.0))?);
     }
-    let runs: Vec<RunCase> = cases.iter().map(|(c, _)| c.clone()).collect();
-    let detection = DetectionConfig {
-        spacing: config.processing.window.hop(),
-        ..DetectionConfig::default()
-    };
-    let section = line.section();
-    let consume = |i: usize, out| {
-        let mut processor = Processor::new(config.processing)?;
-        let w = processor.process(&out, 0, section)?;
-        measure(&w, &line, &cases[i].1, &runs[i].stagger, &detection)
-    };
-    let m = run_cases(
-        &line,
-        IntegrationParameters::default(),
-        &runs,
-        threads,
-        &consume,
-        progress,
-    )?;
+    let m = run_measured(config, &line, &cases, threads, progress)?;
     let mut checks = Vec::new();
 
     // Fig. 8: Rt_stag follows the lateral position at every speed, both strips.

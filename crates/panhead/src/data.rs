@@ -109,7 +109,7 @@ pub struct GenerateArgs {
     keep_signals: bool,
 }
 
-fn threads(n: Option<usize>) -> Result<usize, CliError> {
+pub(crate) fn threads(n: Option<usize>) -> Result<usize, CliError> {
     match n {
         Some(0) => Err(CliError::Usage("--threads must be at least 1".into())),
         Some(n) => Ok(n),

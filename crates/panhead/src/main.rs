@@ -13,6 +13,7 @@ mod error;
 mod ml;
 mod output;
 mod pantograph;
+mod reproduce;
 mod sawp;
 mod signal_io;
 mod stagger;
@@ -79,6 +80,11 @@ enum Command {
         #[command(subcommand)]
         what: data::DatasetCommand,
     },
+    /// The paper's study end to end: the datasets of Table 2, the stagger regressors and
+    /// the faulty steady-arm classifier (CV and Scenario 3), figures, `report.md` and
+    /// `results.json` (`{profile, st_amp, st_ct, sa, timings_s}`; see docs/reproduce.md).
+    /// Progress on stderr; a rerun reuses finished datasets and models.
+    Reproduce(reproduce::ReproduceArgs),
     /// The flexible-strip pantograph: strip mass, inertia and natural frequencies.
     Pantograph {
         /// Pantograph configuration (TOML); defaults to the paper's model.
@@ -137,6 +143,7 @@ fn main() -> ExitCode {
         Command::Ml { what } => ml::run(what, &mut out),
         Command::Simulate(args) => data::run_simulate(args, &mut out),
         Command::Dataset { what } => data::run_dataset(what, &mut out),
+        Command::Reproduce(args) => reproduce::run(args, &mut out),
         Command::Pantograph { config, json } => pantograph::run(config.as_deref(), json, &mut out),
         Command::Sawp {
             input,

@@ -1,0 +1,495 @@
+//! `panhead reproduce`: the paper's study end to end. Datasets of Table 2 (Scenarios 1–3
+//! at each speed), the stagger regressors and the steady-arm classifier with their CV and
+//! held-out (Scenario 3) scores, figures, `report.md` and `results.json`.
+//!
+//! Layout of the output folder:
+//! - `profile.json`: the profile the folder belongs to (a rerun with another is refused);
+//! - `datasets/<sc>_<speed>/`: the datasets (`panhead dataset generate` folders, resumed);
+//! - `models/<model>_<speed>.model.json` and `.outcome.json`: each trained model and what
+//!   was measured of it, reused by a rerun;
+//! - `cache/`: the figures' extra simulations (Figs. 8 and 18);
+//! - `figures/*.svg|png`, `results.json`, `report.md`.
+
+mod figures;
+mod plot;
+mod profile;
+mod report;
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use clap::Args;
+use panhead_datasets::{
+    generate, DatasetSpec, DetectionStats, GenerateOptions, Manifest, Scenario,
+};
+use panhead_ml::{
+    permutation_importance, score, AutoMlParams, Confusion, CvReport, Dataset, Importance,
+    ScoreReport, Task, TrainedModel,
+};
+use serde::{de::DeserializeOwned, Deserialize, Serialize};
+
+use crate::error::{read_text, CliError};
+use crate::output::{write_file, Out};
+pub use profile::Profile;
+
+/// Options of `panhead reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// `smoke` (a few simulations per speed, minutes), `quick` (a tenth of the paper's) or
+    /// `paper` (3,900 simulations, the paper's model budget).
+    #[arg(long, default_value = "smoke")]
+    profile: String,
+    /// A profile from a TOML file instead (keys of `Profile`; missing keys take `smoke`'s).
+    #[arg(long, conflicts_with = "profile")]
+    config: Option<PathBuf>,
+    /// Output folder (default `reproduce-<profile>`); a rerun reuses what it holds.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+/// The three models, as the paper names them.
+pub const MODELS: [&str; 3] = ["st_amp", "st_ct", "sa"];
+
+/// What was measured of a regressor.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct RegressionOutcome {
+    /// The search on Scenario 1 (leaderboard, CV metrics, out-of-fold predictions).
+    pub cv: CvReport,
+    /// The saved model on Scenario 3.
+    pub sc3: ScoreReport,
+    /// Permutation importance on Scenario 3.
+    pub importance: Vec<Importance>,
+}
+
+/// What was measured of the classifier.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ClassifierOutcome {
+    /// The search on Scenario 2.
+    pub cv: CvReport,
+    /// The saved model on Scenario 3, when it holds both classes.
+    pub sc3: Option<ScoreReport>,
+    /// Why Scenario 3 could not be scored, when it could not.
+    pub sc3_note: Option<String>,
+    /// Scenario 3's probabilities and labels, for the confusion matrices.
+    pub sc3_labels: Vec<f64>,
+    /// Confusion on Scenario 3 at the F1-optimal threshold of the Scenario 2 CV.
+    pub f1: (f64, Confusion),
+    /// Confusion on Scenario 3 at the F2-optimal threshold of the Scenario 2 CV.
+    pub f2: (f64, Confusion),
+    /// Permutation importance on Scenario 3 (empty when it holds a single class).
+    pub importance: Vec<Importance>,
+}
+
+/// Everything measured at one speed.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SpeedOutcome {
+    /// Nominal speed (km/h).
+    pub speed_kmh: f64,
+    /// `M_St_amp`.
+    pub st_amp: RegressionOutcome,
+    /// `M_St_ct`.
+    pub st_ct: RegressionOutcome,
+    /// `M_SA`.
+    pub sa: ClassifierOutcome,
+    /// Detection statistics of Scenarios 1, 2 and 3.
+    pub detection: [DetectionStats; 3],
+}
+
+/// Wall-clock seconds of each stage (reused work costs nothing).
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct Timings {
+    /// Dataset generation.
+    pub datasets: f64,
+    /// Model searches, scoring and importance.
+    pub models: f64,
+    /// Figure simulations and drawing.
+    pub figures: f64,
+    /// The whole command.
+    pub total: f64,
+}
+
+/// Progress lines on stderr: a stage, a count and an ETA, at most every few seconds.
+pub struct Progress {
+    start: Instant,
+    last: Mutex<Option<Instant>>,
+    every: f64,
+}
+
+impl Progress {
+    fn new() -> Self {
+        Self {
+            start: Instant::now(),
+            last: Mutex::new(None),
+            every: if std::io::stderr().is_terminal() {
+                1.0
+            } else {
+                10.0
+            },
+        }
+    }
+
+    fn stage(&self, text: &str) {
+        eprintln!("[{}] {text}", clock(self.start.elapsed().as_secs_f64()));
+    }
+
+    /// `done` of `total` items, `fresh` of them done by this process since `since`.
+    fn count(&self, what: &str, done: u64, total: u64, fresh: u64, since: Instant) {
+        let mut last = self.last.lock().unwrap_or_else(|e| e.into_inner());
+        let now = Instant::now();
+        if done < total && last.is_some_and(|t| (now - t).as_secs_f64() < self.every) {
+            return;
+        }
+        *last = Some(now);
+        let eta = if fresh > 0 && done < total {
+            let per = (now - since).as_secs_f64() / fresh as f64;
+            format!(", ETA {}", clock(per * (total - done) as f64))
+        } else {
+            String::new()
+        };
+        eprintln!(
+            "[{}] {what}: {done}/{total}{eta}",
+            clock(self.start.elapsed().as_secs_f64())
+        );
+    }
+}
+
+fn clock(s: f64) -> String {
+    let s = s.max(0.0).round() as u64;
+    format!("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
+}
+
+fn speed_key(v: f64) -> String {
+    format!("{v}")
+}
+
+/// Runs `panhead reproduce`.
+pub fn run(args: ReproduceArgs, out: &mut Out) -> Result<bool, CliError> {
+    let t0 = Instant::now();
+    let profile = match &args.config {
+        Some(path) => toml::from_str::<Profile>(&read_text(path)?).map_err(|e| CliError::Input {
+            path: path.clone(),
+            line: 0,
+            message: e.to_string(),
+        })?,
+        None => Profile::named(&args.profile)?,
+    };
+    profile.validate()?;
+    let threads = crate::data::threads(args.threads)?;
+    let dir = args
+        .out
+        .unwrap_or_else(|| PathBuf::from(format!("reproduce-{}", profile.name)));
+    claim(&dir, &profile)?;
+    let progress = Progress::new();
+    progress.stage(&format!(
+        "profile {}: {} simulations in {}, {threads} threads",
+        profile.name,
+        profile.simulations(),
+        dir.display()
+    ));
+    let mut timings = Timings::default();
+
+    let t = Instant::now();
+    let manifests = datasets(&dir, &profile, threads, &progress)?;
+    timings.datasets = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| CliError::Usage(format!("thread pool: {e}")))?;
+    let mut outcomes = Vec::new();
+    for (k, &speed) in profile.speeds_kmh.iter().enumerate() {
+        let o = pool.install(|| models(&dir, &profile, speed, &manifests[k], &progress))?;
+        outcomes.push(o);
+    }
+    timings.models = t.elapsed().as_secs_f64();
+
+    // The numbers first: a figure that cannot be drawn loses none of them.
+    let t = Instant::now();
+    let extra = figures::simulations(&dir, &profile, threads, &progress)?;
+    timings.figures = t.elapsed().as_secs_f64();
+    timings.total = t0.elapsed().as_secs_f64();
+    let results = report::results_json(&profile, &outcomes, &timings);
+    write_file(
+        &dir.join("results.json"),
+        format!("{}\n", serde_json::to_string_pretty(&results)?).as_bytes(),
+    )?;
+    let t = Instant::now();
+    progress.stage("figures");
+    let drawn = figures::draw_all(&dir, &profile, &outcomes, &extra);
+    timings.figures += t.elapsed().as_secs_f64();
+    timings.total = t0.elapsed().as_secs_f64();
+    let results = report::results_json(&profile, &outcomes, &timings);
+    write_file(
+        &dir.join("results.json"),
+        format!("{}\n", serde_json::to_string_pretty(&results)?).as_bytes(),
+    )?;
+    let figures_list = drawn.as_ref().map(|v| v.as_slice()).unwrap_or(&[]);
+    let text = report::markdown(&profile, &outcomes, &manifests, &timings, figures_list);
+    write_file(&dir.join("report.md"), text.as_bytes())?;
+    report::summary(&profile, &outcomes, &timings, &dir, out)?;
+    drawn?;
+    Ok(true)
+}
+
+/// Makes `dir` this profile's, or checks that it already is.
+fn claim(dir: &Path, profile: &Profile) -> Result<(), CliError> {
+    let path = dir.join("profile.json");
+    std::fs::create_dir_all(dir).map_err(|source| CliError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    match std::fs::read_to_string(&path) {
+        Ok(text) => {
+            let found: Profile = serde_json::from_str(&text).map_err(|e| CliError::Input {
+                path: path.clone(),
+                line: 0,
+                message: format!("not a reproduce profile: {e}"),
+            })?;
+            if &found != profile {
+                return Err(CliError::Input {
+                    path,
+                    line: 0,
+                    message: format!(
+                        "this folder holds the study of profile {:?}, not of the {:?} asked \
+                         for (or the same name with other settings); give another --out, or \
+                         remove the folder to start again",
+                        found.name, profile.name
+                    ),
+                });
+            }
+            Ok(())
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => write_file(
+            &path,
+            format!("{}\n", serde_json::to_string_pretty(profile)?).as_bytes(),
+        ),
+        Err(source) => Err(CliError::Io { path, source }),
+    }
+}
+
+/// The dataset folder of scenario `sc` at `speed`.
+fn dataset_dir(dir: &Path, sc: &str, speed: f64) -> PathBuf {
+    dir.join("datasets").join(format!("{sc}_{}", speed_key(speed)))
+}
+
+/// Generates (or resumes) every dataset; per speed the manifests of Scenarios 1–3.
+fn datasets(
+    dir: &Path,
+    profile: &Profile,
+    threads: usize,
+    progress: &Progress,
+) -> Result<Vec<[Manifest; 3]>, CliError> {
+    let total = profile.simulations();
+    let since = Instant::now();
+    let mut before = 0;
+    let mut fresh_before = 0;
+    let mut out = Vec::new();
+    progress.stage(&format!("datasets: {total} simulations"));
+    for &speed in &profile.speeds_kmh {
+        let mut three = Vec::new();
+        for (sc, count) in [
+            ("sc1", profile.runs.sc1),
+            ("sc2", profile.runs.sc2),
+            ("sc3", profile.runs.sc3),
+        ] {
+            let mut scenario = Scenario::preset(sc).expect("a preset");
+            scenario.setup = profile.setup.clone();
+            let spec = DatasetSpec {
+                scenario,
+                speed_kmh: speed,
+                count,
+                seed: profile.seed,
+            };
+            let first = Mutex::new(None::<u64>);
+            let fresh = Mutex::new(0u64);
+            let label = format!("datasets ({sc} at {} km/h)", speed_key(speed));
+            let report = |done: u64, _: u64| {
+                let mut f = first.lock().unwrap_or_else(|e| e.into_inner());
+                let start = *f.get_or_insert(done);
+                let mut n = fresh.lock().unwrap_or_else(|e| e.into_inner());
+                *n = done - start;
+                progress.count(&label, before + done, total, fresh_before + *n, since);
+            };
+            let m = generate(
+                &dataset_dir(dir, sc, speed),
+                &spec,
+                GenerateOptions {
+                    threads,
+                    shard: None,
+                    keep_signals: false,
+                },
+                &report,
+            )?;
+            before += count;
+            fresh_before += fresh.into_inner().unwrap_or_else(|e| e.into_inner());
+            three.push(m);
+        }
+        out.push(three.try_into().expect("three scenarios"));
+    }
+    Ok(out)
+}
+
+/// Reads `path` as JSON, or `None` when it does not exist.
+fn read_json<T: DeserializeOwned>(path: &Path) -> Result<Option<T>, CliError> {
+    match std::fs::read_to_string(path) {
+        Ok(text) => serde_json::from_str(&text)
+            .map(Some)
+            .map_err(|e| CliError::Input {
+                path: path.to_path_buf(),
+                line: 0,
+                message: format!("{e}; remove it to recompute"),
+            }),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(source) => Err(CliError::Io {
+            path: path.to_path_buf(),
+            source,
+        }),
+    }
+}
+
+fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), CliError> {
+    write_file(path, serde_json::to_string(value)?.as_bytes())
+}
+
+/// A table of a dataset folder as an ml dataset: `target` learnt, `ignore` left out.
+fn table(dir: &Path, file: &str, target: &str, task: Task, ignore: &[&str]) -> Result<Dataset, CliError> {
+    let ignore: Vec<String> = ignore.iter().map(|s| s.to_string()).collect();
+    Ok(Dataset::from_csv_ignoring(
+        &dir.join(file),
+        target,
+        task,
+        &ignore,
+    )?)
+}
+
+/// Trains (or reuses) the three models at `speed` and measures them.
+fn models(
+    dir: &Path,
+    profile: &Profile,
+    speed: f64,
+    manifests: &[Manifest; 3],
+    progress: &Progress,
+) -> Result<SpeedOutcome, CliError> {
+    let models = dir.join("models");
+    std::fs::create_dir_all(&models).map_err(|source| CliError::Io {
+        path: models.clone(),
+        source,
+    })?;
+    let key = speed_key(speed);
+    let params = |budget: usize| AutoMlParams {
+        folds: profile.folds,
+        seed: profile.seed,
+        max_models: budget,
+        ..AutoMlParams::default()
+    };
+    let resamples = AutoMlParams::default().bootstrap_resamples;
+    let (sc1, sc2, sc3) = (
+        dataset_dir(dir, "sc1", speed),
+        dataset_dir(dir, "sc2", speed),
+        dataset_dir(dir, "sc3", speed),
+    );
+    let mut regression = Vec::new();
+    for (target, other) in [("st_amp", "st_ct"), ("st_ct", "st_amp")] {
+        let outcome_path = models.join(format!("{target}_{key}.outcome.json"));
+        let model_path = models.join(format!("{target}_{key}.model.json"));
+        if model_path.exists() {
+            if let Some(o) = read_json::<RegressionOutcome>(&outcome_path)? {
+                progress.stage(&format!("models: {target} at {key} km/h reused"));
+                regression.push(o);
+                continue;
+            }
+        }
+        progress.stage(&format!("models: {target} at {key} km/h (Scenario 1, {} folds)", profile.folds));
+        let ignore = ["run", other];
+        let data = table(&sc1, "table3.csv", target, Task::Regression, &ignore)?;
+        let (cv, model) = panhead_ml::train(&data, &params(profile.models.regression), &|_| {})?;
+        model.save(&model_path)?;
+        let held = table(&sc3, "table3.csv", target, Task::Regression, &ignore)?;
+        let sc3 = score(&model, &held, resamples, profile.seed)?;
+        let importance =
+            permutation_importance(&model, &held, profile.importance_repeats, profile.seed)?;
+        let o = RegressionOutcome {
+            cv,
+            sc3,
+            importance,
+        };
+        write_json(&outcome_path, &o)?;
+        regression.push(o);
+    }
+    let outcome_path = models.join(format!("sa_{key}.outcome.json"));
+    let model_path = models.join(format!("sa_{key}.model.json"));
+    let sa = match (model_path.exists(), read_json::<ClassifierOutcome>(&outcome_path)?) {
+        (true, Some(o)) => {
+            progress.stage(&format!("models: sa at {key} km/h reused"));
+            o
+        }
+        _ => {
+            progress.stage(&format!("models: sa at {key} km/h (Scenario 2, {} folds)", profile.folds));
+            let ignore = ["run", "x_m"];
+            let data = table(&sc2, "table4.csv", "faulty", Task::Classification, &ignore)?;
+            let (cv, model) =
+                panhead_ml::train(&data, &params(profile.models.classification), &|_| {})?;
+            model.save(&model_path)?;
+            let o = classifier(&model, cv, &sc3, profile, resamples)?;
+            write_json(&outcome_path, &o)?;
+            o
+        }
+    };
+    let stats = |m: &Manifest| m.statistics.unwrap_or_default();
+    let mut regression = regression.into_iter();
+    Ok(SpeedOutcome {
+        speed_kmh: speed,
+        st_amp: regression.next().expect("st_amp"),
+        st_ct: regression.next().expect("st_ct"),
+        sa,
+        detection: [stats(&manifests[0]), stats(&manifests[1]), stats(&manifests[2])],
+    })
+}
+
+/// Scores the classifier on Scenario 3 at the CV thresholds.
+fn classifier(
+    model: &TrainedModel,
+    cv: CvReport,
+    sc3: &Path,
+    profile: &Profile,
+    resamples: usize,
+) -> Result<ClassifierOutcome, CliError> {
+    let c = cv.classification.as_ref().expect("a classification report");
+    let (t1, t2) = (c.f1.threshold, c.f2.threshold);
+    // Scenario 3's rows as they are, whatever classes they hold.
+    let path = sc3.join("table4.csv");
+    let x = panhead_ml::Features::from_csv_columns(&path, &model.features)?;
+    let labels = read_labels(&path)?;
+    let p = model.predict(&x)?;
+    let f1 = (t1, panhead_ml::BinaryCurve::confusion(&labels, &p, t1));
+    let f2 = (t2, panhead_ml::BinaryCurve::confusion(&labels, &p, t2));
+    let (scored, note, importance) = match Dataset::new(x, labels.clone(), "faulty", Task::Classification) {
+        Ok(held) => (
+            Some(score(model, &held, resamples, profile.seed)?),
+            None,
+            permutation_importance(model, &held, profile.importance_repeats, profile.seed)?,
+        ),
+        Err(e) => (None, Some(format!("Scenario 3 not scored: {e}")), Vec::new()),
+    };
+    Ok(ClassifierOutcome {
+        cv,
+        sc3: scored,
+        sc3_note: note,
+        sc3_labels: labels,
+        f1,
+        f2,
+        importance,
+    })
+}
+
+/// The `faulty` column of a Table 4 file.
+fn read_labels(path: &Path) -> Result<Vec<f64>, CliError> {
+    let x = panhead_ml::Features::from_csv_columns(path, &["faulty".to_string()])?;
+    Ok(x.values)
+}

@@ -1,0 +1,200 @@
+//! The study's sizes: the `smoke`, `quick` and `paper` profiles, or one from a TOML file.
+
+use panhead_datasets::StudySetup;
+use serde::{Deserialize, Serialize};
+
+use crate::error::CliError;
+
+/// Simulations per nominal speed of each scenario (paper Table 2: 600 / 500 / 200).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Runs {
+    /// Scenario 1 (stagger regressors), ≥ the folds.
+    pub sc1: u64,
+    /// Scenario 2 (steady-arm classifier).
+    pub sc2: u64,
+    /// Scenario 3 (held-out scoring of both), ≥ 1.
+    pub sc3: u64,
+}
+
+/// Base models each search may try (the paper's H2O runs: up to 150 regression and 100
+/// classification models).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Budget {
+    /// `M_St_amp` and `M_St_ct`.
+    pub regression: usize,
+    /// `M_SA`.
+    pub classification: usize,
+}
+
+/// What `panhead reproduce` makes. A file (`--config`) may leave out any key: it takes
+/// the `smoke` profile's value.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Profile {
+    /// Name (letters, digits, `-`, `_`).
+    pub name: String,
+    /// Seed of the datasets and of every model search.
+    pub seed: u64,
+    /// Nominal speeds (km/h), each > 0, at most 8, no repeats; paper 100, 200, 300.
+    pub speeds_kmh: Vec<f64>,
+    /// Simulations per speed.
+    pub runs: Runs,
+    /// Folds of every cross-validation, 2 to 20; paper 10.
+    pub folds: usize,
+    /// Model budget of the searches.
+    pub models: Budget,
+    /// Shuffles per feature of the permutation importance, 1 to 100.
+    pub importance_repeats: usize,
+    /// Speeds of Fig. 18's sweep (km/h), centred 0.2 m stagger, at most 16.
+    pub sweep_speeds_kmh: Vec<f64>,
+    /// The line, pantograph, integration and processing of every simulation.
+    pub setup: StudySetup,
+}
+
+impl Default for Profile {
+    fn default() -> Self {
+        Self::smoke()
+    }
+}
+
+impl Profile {
+    /// A few simulations per speed: the whole pipeline in minutes, numbers only indicative.
+    pub fn smoke() -> Self {
+        Self {
+            name: "smoke".into(),
+            seed: 2022,
+            speeds_kmh: vec![100.0, 200.0, 300.0],
+            runs: Runs {
+                sc1: 8,
+                sc2: 8,
+                sc3: 4,
+            },
+            folds: 4,
+            models: Budget {
+                regression: 6,
+                classification: 6,
+            },
+            importance_repeats: 2,
+            sweep_speeds_kmh: vec![100.0, 200.0, 300.0],
+            setup: StudySetup::default(),
+        }
+    }
+
+    /// About a tenth of the paper's simulations.
+    pub fn quick() -> Self {
+        Self {
+            name: "quick".into(),
+            runs: Runs {
+                sc1: 60,
+                sc2: 50,
+                sc3: 20,
+            },
+            folds: 10,
+            models: Budget {
+                regression: 20,
+                classification: 20,
+            },
+            importance_repeats: 5,
+            sweep_speeds_kmh: vec![40.0, 70.0, 100.0, 150.0, 200.0, 250.0, 300.0],
+            ..Self::smoke()
+        }
+    }
+
+    /// The paper's study: 3,900 simulations, its model budget.
+    pub fn paper() -> Self {
+        Self {
+            name: "paper".into(),
+            runs: Runs {
+                sc1: 600,
+                sc2: 500,
+                sc3: 200,
+            },
+            models: Budget {
+                regression: 150,
+                classification: 100,
+            },
+            ..Self::quick()
+        }
+    }
+
+    /// A profile by name.
+    pub fn named(name: &str) -> Result<Self, CliError> {
+        match name {
+            "smoke" => Ok(Self::smoke()),
+            "quick" => Ok(Self::quick()),
+            "paper" => Ok(Self::paper()),
+            _ => Err(CliError::Usage(format!(
+                "--profile {name:?}: must be smoke, quick or paper (or give --config FILE)"
+            ))),
+        }
+    }
+
+    /// Simulations in all.
+    pub fn simulations(&self) -> u64 {
+        self.speeds_kmh.len() as u64 * (self.runs.sc1 + self.runs.sc2 + self.runs.sc3)
+    }
+
+    /// Checks every field (the setup is checked with the scenarios).
+    pub fn validate(&self) -> Result<(), CliError> {
+        let bad = |field: &str, value: String, allowed: &str| {
+            Err(CliError::Usage(format!(
+                "profile `{field}` = {value}: must be {allowed}"
+            )))
+        };
+        if self.name.is_empty()
+            || !self
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+        {
+            return bad("name", format!("{:?}", self.name), "letters, digits, - or _");
+        }
+        for (field, speeds, most) in [
+            ("speeds_kmh", &self.speeds_kmh, 8),
+            ("sweep_speeds_kmh", &self.sweep_speeds_kmh, 16),
+        ] {
+            if speeds.is_empty() || speeds.len() > most {
+                return bad(field, format!("{speeds:?}"), &format!("1 to {most} speeds"));
+            }
+            for (i, &v) in speeds.iter().enumerate() {
+                if !(v > 0.0 && v <= 500.0) {
+                    return bad(field, v.to_string(), "in (0, 500] km/h");
+                }
+                if speeds[..i].contains(&v) {
+                    return bad(field, v.to_string(), "listed once");
+                }
+            }
+        }
+        if !(2..=20).contains(&self.folds) {
+            return bad("folds", self.folds.to_string(), "2 to 20");
+        }
+        let max = panhead_datasets::dataset::MAX_COUNT;
+        for (field, n, least) in [
+            ("runs.sc1", self.runs.sc1, self.folds as u64),
+            ("runs.sc2", self.runs.sc2, 1),
+            ("runs.sc3", self.runs.sc3, 1),
+        ] {
+            if n < least || n > max {
+                return bad(field, n.to_string(), &format!("{least} to {max}"));
+            }
+        }
+        for (field, n) in [
+            ("models.regression", self.models.regression),
+            ("models.classification", self.models.classification),
+        ] {
+            if !(1..=10_000).contains(&n) {
+                return bad(field, n.to_string(), "1 to 10000");
+            }
+        }
+        if !(1..=100).contains(&self.importance_repeats) {
+            return bad(
+                "importance_repeats",
+                self.importance_repeats.to_string(),
+                "1 to 100",
+            );
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,171 @@
+//! `panhead reproduce` end to end on a small profile (tests/fixtures/tiny_reproduce.toml:
+//! a 4-span line, two speeds, a few runs): the `results.json` contract, the report, the
+//! figures, reuse on a rerun, and its refusals.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn panhead(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_panhead"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn fixture(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/fixtures")
+        .join(name)
+        .to_str()
+        .unwrap()
+        .to_string()
+}
+
+fn reproduce(config: &str, out: &Path) -> Output {
+    panhead(&[
+        "reproduce",
+        "--config",
+        config,
+        "--out",
+        out.to_str().unwrap(),
+        "--threads",
+        "2",
+    ])
+}
+
+fn keys(v: &Value) -> Vec<String> {
+    let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+    k.sort();
+    k
+}
+
+fn results(dir: &Path) -> Value {
+    serde_json::from_slice(&std::fs::read(dir.join("results.json")).unwrap()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn a_small_study_end_to_end() {
+    let dir: PathBuf =
+        std::env::temp_dir().join(format!("panhead-reproduce-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let config = fixture("tiny_reproduce.toml");
+    let o = reproduce(&config, &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("St_amp RMSE, Sc1 CV (mm)") && stdout.contains("report.md"));
+    assert!(stderr(&o).contains("datasets"), "progress on stderr");
+
+    // The contract: exactly these keys, speeds as strings.
+    let r = results(&dir);
+    assert_eq!(keys(&r), ["profile", "sa", "st_amp", "st_ct", "timings_s"]);
+    assert_eq!(r["profile"], "tiny");
+    for model in ["st_amp", "st_ct"] {
+        assert_eq!(keys(&r[model]), ["200", "300"]);
+        for speed in ["200", "300"] {
+            let m = &r[model][speed];
+            assert_eq!(
+                keys(m),
+                ["cv_ci95_mm", "cv_rmse_mm", "sc3_ci95_mm", "sc3_rmse_mm"]
+            );
+            let (rmse, ci) = (m["cv_rmse_mm"].as_f64().unwrap(), &m["cv_ci95_mm"]);
+            assert!(ci[0].as_f64().unwrap() <= rmse && rmse <= ci[1].as_f64().unwrap());
+            // Millimetres: a stagger regressor on a few runs errs by centimetres, not by
+            // hundredths of a millimetre or by metres.
+            assert!(rmse > 1.0 && rmse < 300.0, "{model} {speed}: {rmse} mm");
+        }
+    }
+    for speed in ["200", "300"] {
+        let m = &r["sa"][speed];
+        assert_eq!(
+            keys(m),
+            [
+                "baseline",
+                "cv_aucpr",
+                "cv_aucpr_ci95",
+                "f1",
+                "f2",
+                "sc3_aucpr",
+                "sc3_aucpr_ci95"
+            ]
+        );
+        for f in ["f1", "f2"] {
+            assert_eq!(keys(&m[f]), ["fn", "fp", "threshold", "tn", "tp"]);
+        }
+        let a = m["cv_aucpr"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&a));
+    }
+    assert_eq!(
+        keys(&r["timings_s"]),
+        ["datasets", "figures", "models", "total"]
+    );
+
+    // The report puts the paper's numbers beside ours, and shows every figure.
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    for needle in ["4.9 [4.3, 5.3]", "0.952", "| M_St_amp | 200 |", "Fig. 22"] {
+        assert!(report.contains(needle), "report lacks {needle}");
+    }
+    let figures = [
+        "fig08",
+        "fig11",
+        "fig18",
+        "fig20",
+        "fig21",
+        "fig22",
+        "importance_st_amp",
+        "importance_st_ct",
+        "importance_sa",
+    ];
+    for f in figures {
+        assert!(report.contains(&format!("figures/{f}.svg")));
+        let svg = std::fs::read_to_string(dir.join("figures").join(format!("{f}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("<text"), "{f}.svg");
+        let png = std::fs::read(dir.join("figures").join(format!("{f}.png"))).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{f}.png");
+    }
+
+    // A rerun reuses the datasets and the models and gives the same numbers.
+    let o = reproduce(&config, &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("st_amp at 200 km/h reused"), "{}", stderr(&o));
+    let again = results(&dir);
+    for model in ["st_amp", "st_ct", "sa"] {
+        assert_eq!(again[model], r[model], "{model}");
+    }
+
+    // A figure that cannot be written: exit 2, the numbers kept.
+    std::fs::remove_dir_all(dir.join("figures")).unwrap();
+    std::fs::write(dir.join("figures"), "in the way").unwrap();
+    std::fs::remove_file(dir.join("results.json")).unwrap();
+    let o = reproduce(&config, &dir);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("figures"), "{}", stderr(&o));
+    assert_eq!(results(&dir)["st_amp"], r["st_amp"], "results written first");
+    std::fs::remove_file(dir.join("figures")).unwrap();
+
+    // A missing model is retrained, the same as before (every draw is seeded).
+    std::fs::remove_file(dir.join("models/st_ct_300.model.json")).unwrap();
+    let o = reproduce(&config, &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(results(&dir)["st_ct"], r["st_ct"]);
+
+    // The folder belongs to its profile: another one is refused before any work.
+    let other = dir.join("other.toml");
+    std::fs::write(
+        &other,
+        std::fs::read_to_string(&config).unwrap().replace("folds = 3", "folds = 2"),
+    )
+    .unwrap();
+    let o = reproduce(other.to_str().unwrap(), &dir);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("holds the study of profile \"tiny\""),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
