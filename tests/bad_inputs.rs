@@ -312,7 +312,14 @@ const CASES: &[Case] = &[
     },
     Case {
         files: &[("held.csv", "a,y\n1,2\n")],
-        args: &["ml", "score", "--model", "{d}/no-model.json", "--data", "{d}/held.csv"],
+        args: &[
+            "ml",
+            "score",
+            "--model",
+            "{d}/no-model.json",
+            "--data",
+            "{d}/held.csv",
+        ],
         needle: "no-model.json",
         no_output: None,
     },

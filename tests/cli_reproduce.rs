@@ -131,7 +131,11 @@ fn a_small_study_end_to_end() {
     // A rerun reuses the datasets and the models and gives the same numbers.
     let o = reproduce(&config, &dir);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stderr(&o).contains("st_amp at 200 km/h reused"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("st_amp at 200 km/h reused"),
+        "{}",
+        stderr(&o)
+    );
     let again = results(&dir);
     for model in ["st_amp", "st_ct", "sa"] {
         assert_eq!(again[model], r[model], "{model}");
@@ -144,7 +148,11 @@ fn a_small_study_end_to_end() {
     let o = reproduce(&config, &dir);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("figures"), "{}", stderr(&o));
-    assert_eq!(results(&dir)["st_amp"], r["st_amp"], "results written first");
+    assert_eq!(
+        results(&dir)["st_amp"],
+        r["st_amp"],
+        "results written first"
+    );
     std::fs::remove_file(dir.join("figures")).unwrap();
 
     // A missing model is retrained, the same as before (every draw is seeded).
@@ -157,7 +165,9 @@ fn a_small_study_end_to_end() {
     let other = dir.join("other.toml");
     std::fs::write(
         &other,
-        std::fs::read_to_string(&config).unwrap().replace("folds = 3", "folds = 2"),
+        std::fs::read_to_string(&config)
+            .unwrap()
+            .replace("folds = 3", "folds = 2"),
     )
     .unwrap();
     let o = reproduce(other.to_str().unwrap(), &dir);

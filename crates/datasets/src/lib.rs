@@ -55,6 +55,6 @@ pub use simulation::{
     StudySetup,
 };
 pub use trends::{
-    measure, speed_sweep, validate_stagger, StaggerReport, StaggerValidation, TraceMeasures, TrendCheck,
-    TrendSeries,
+    measure, speed_sweep, validate_stagger, StaggerReport, StaggerValidation, TraceMeasures,
+    TrendCheck, TrendSeries,
 };

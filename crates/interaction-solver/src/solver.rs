@@ -313,9 +313,13 @@ impl<'s> Simulation<'s> {
                 if lane.active.len() != cs.len() {
                     lane.active = vec![true; cs.len()];
                 }
-                let qkn = |i: usize| q[i][l] + delta[i + pad][l];
+                // The known state as the active set needs it: without the response to the
+                // slack-at-rest forces `phi`, which the dense state already holds (the
+                // active set adds every dropper's whole force).
+                let phi_cols = &lane.phi_cols;
+                let qkn = |i: usize| q[i][l] + delta[i + pad][l] - self.phi_response(phi_cols, i);
                 elong_lane.clear();
-                elong_lane.extend(elong.iter().map(|e| e[l]));
+                elong_lane.extend(elong.iter().zip(&lane.phi_elong).map(|(e, c)| e[l] - c));
                 // Each dropper's g for this lane and step.
                 offset_lane.clear();
                 offset_lane.extend(
@@ -349,10 +353,25 @@ impl<'s> Simulation<'s> {
                         }
                     }
                 }
+                // A dropper's force enters as its deviation from the force it had slack at
+                // rest (`phi`): far from the pantograph that is zero, and its rows stay at
+                // rest instead of keeping the whole line in the solve.
+                let (phi, f_prev) = (&lane.phi, &mut lane.f_prev);
+                let mut push_dropper = |di: usize, f: f64| {
+                    let dev = f - phi[di];
+                    if dev.abs() > PHI_ROUNDING * phi[di].abs().max(1.0) {
+                        let d = &self.droppers[di];
+                        f_prev.push((d.top, dev));
+                        f_prev.push((d.bottom, -dev));
+                    }
+                };
                 for &(di, f) in &forces.dropper {
-                    let d = &self.droppers[di];
-                    lane.f_prev.push((d.top, f));
-                    lane.f_prev.push((d.bottom, -f));
+                    push_dropper(di, f);
+                }
+                for &di in &lane.phi_droppers {
+                    if forces.dropper.binary_search_by_key(&di, |e| e.0).is_err() {
+                        push_dropper(di, 0.0);
+                    }
                 }
                 // Σ f·u* gathered over the union of the columns' windows first (unit
                 // stride), then added to the lane once.
@@ -417,6 +436,7 @@ impl<'s> Simulation<'s> {
                     &q,
                     &self.f_const,
                     self.structure,
+                    &self.droppers,
                     a1,
                     &mut lanes,
                     step,
@@ -463,12 +483,37 @@ impl<'s> Simulation<'s> {
             .map(|d| d.elongation(&q0) < 0.0)
             .collect();
         // The initial forces are f_0 of the first step.
+        // A dropper slack at the start carries its balancing force `phi`; the dense state
+        // holds it as part of the equilibrium (ŝ and the sparse forces are kept relative to
+        // it: the step's right-hand side is unchanged), so its f_0 deviation is zero.
+        let phi: Vec<f64> = self
+            .droppers
+            .iter()
+            .zip(&slack)
+            .map(|(d, &s)| {
+                if s {
+                    d.stiffness * d.elongation(&q0)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let phi_droppers: Vec<usize> = (0..phi.len()).filter(|&d| slack[d]).collect();
+        let phi_cols: Vec<(usize, usize, f64)> = phi_droppers
+            .iter()
+            .map(|&d| {
+                let dr = &self.droppers[d];
+                self.influence.ensure(&self.factor, dr.top);
+                self.influence.ensure(&self.factor, dr.bottom);
+                (dr.top, dr.bottom, phi[d])
+            })
+            .collect();
+        let phi_elong: Vec<f64> = self
+            .droppers
+            .iter()
+            .map(|d| self.phi_response(&phi_cols, d.top) - self.phi_response(&phi_cols, d.bottom))
+            .collect();
         let mut f_prev = Vec::new();
-        for (d, _) in self.droppers.iter().zip(&slack).filter(|(_, s)| **s) {
-            let f = d.stiffness * d.elongation(&q0);
-            f_prev.push((d.top, f));
-            f_prev.push((d.bottom, -f));
-        }
         for ps in &start.pantographs {
             for (o, f) in ps.offsets.iter().zip(&ps.forces) {
                 let wp = self.structure.contact_point(ps.start + o)?;
@@ -530,6 +575,10 @@ impl<'s> Simulation<'s> {
             setups: start.pantographs,
             pstate,
             slack,
+            phi,
+            phi_droppers,
+            phi_cols,
+            phi_elong,
             active: Vec::new(),
             f_prev,
             f_old: Vec::new(),
@@ -539,6 +588,13 @@ impl<'s> Simulation<'s> {
             steps,
             q0,
         })
+    }
+
+    /// Row `i` of `K_int⁻¹·φ` for slack-at-rest forces `(top, bottom, φ)`.
+    fn phi_response(&self, phi: &[(usize, usize, f64)], i: usize) -> f64 {
+        phi.iter()
+            .map(|&(t, b, f)| f * (self.influence.column(t).at(i) - self.influence.column(b).at(i)))
+            .sum()
     }
 
     /// The DoFs and weights of a source's load (or of the quantity observed there).
@@ -806,6 +862,10 @@ fn merge_sparse<const B: usize>(
     }
 }
 
+/// Relative size below which a dropper's force counts as equal to its slack-at-rest
+/// force: the difference is then rounding of `k'·e + g` against `k·e` (about 1e-16).
+const PHI_ROUNDING: f64 = 1e-12;
+
 /// How many runs [`Simulation::run_batch`] advances together.
 pub const LANES: usize = 8;
 
@@ -824,6 +884,15 @@ struct Lane {
     setups: Vec<crate::setup::PantoSetup>,
     pstate: Vec<PantoState>,
     slack: Vec<bool>,
+    /// Each dropper's force when slack at the start (0 when taut); `f_prev` and `f_old`
+    /// hold dropper forces less it.
+    phi: Vec<f64>,
+    /// The droppers with a nonzero `phi`, in order.
+    phi_droppers: Vec<usize>,
+    /// Their `(top, bottom, phi)`.
+    phi_cols: Vec<(usize, usize, f64)>,
+    /// Each dropper's elongation under the forces `phi` alone (`K_int⁻¹`'s response).
+    phi_elong: Vec<f64>,
     active: Vec<bool>,
     f_prev: Vec<(usize, f64)>,
     /// The previous step's forces (their DoFs are cleared from the sparse buffer).
@@ -952,6 +1021,7 @@ impl<const B: usize> Energy<B> {
         q: &[[f64; B]],
         f_const: &[f64],
         st: &dyn Structure,
+        st_droppers: &[TensionOnly],
         two_over_dt: f64,
         lanes: &mut [Lane],
         step: usize,
@@ -982,12 +1052,23 @@ impl<const B: usize> Energy<B> {
                 .map(|(a, b)| a - 0.5 * b)
                 .collect();
             self.change[l] += 0.5 * dot(&sv, &mdv) + dot(&qm, &kd) - dot(f_const, &d);
+            // The sparse forces are held less the droppers' constant `phi`, whose work over
+            // the step is φ·δ.
+            let phi_work: f64 = lane
+                .phi_droppers
+                .iter()
+                .map(|&k| {
+                    let dr = &st_droppers[k];
+                    lane.phi[k] * (d[dr.top] - d[dr.bottom])
+                })
+                .sum();
             let f_sum: f64 = lane
                 .f_prev
                 .iter()
                 .chain(&lane.f_old)
                 .map(|&(i, f)| d[i] * f)
-                .sum();
+                .sum::<f64>()
+                + 2.0 * phi_work;
             self.work[l] += 0.5 * f_sum;
             // ½ δᵀC(q̇_n + q̇_{n+1}) with q̇_n + q̇_{n+1} = (2/Δt)·δ.
             self.dissipated[l] += 0.5 * two_over_dt * (alpha * dot(&d, &md) + beta * dot(&d, &kd));

@@ -9,17 +9,39 @@
 use panhead_interaction_solver::{
     EnergyTrace, IntegrationParameters, LineGeometry, PantographRun, Simulation,
 };
-use panhead_ocl_model::{Catenary, CatenaryConfig};
+use panhead_ocl_model::{Catenary, CatenaryConfig, InstallationSample, WearProfile};
 use panhead_pantograph::{LumpedConfig, LumpedPantograph};
 
 fn run(alpha: f64, beta: f64, speed_kmh: f64) -> (EnergyTrace, usize) {
+    run_on(alpha, beta, speed_kmh, &[])
+}
+
+/// As [`run`], with droppers `slack` installed 3 cm too long (slack at rest).
+fn run_on(alpha: f64, beta: f64, speed_kmh: f64, slack: &[usize]) -> (EnergyTrace, usize) {
     let mut c = CatenaryConfig::default();
     c.geometry.spans = 3;
     c.mesh.contact_wire_elements = 4;
     c.mesh.messenger_wire_elements = 2;
     c.damping.alpha = alpha;
     c.damping.beta = beta;
-    let cat = Catenary::new(&c).unwrap();
+    let nominal = Catenary::new(&c).unwrap();
+    let mut dl = vec![0.0; nominal.droppers().len()];
+    for &d in slack {
+        dl[d] = 0.03;
+    }
+    let sample = InstallationSample {
+        mast_height_offsets: vec![0.0; 2],
+        dropper_length_offsets: dl,
+        steady_arm_lateral_offsets: vec![0.0; 2],
+        wear: WearProfile {
+            spacing: 1.0,
+            depth: Vec::new(),
+        },
+    };
+    let cat = Catenary::with_installation(&c, &sample).unwrap();
+    for &d in slack {
+        assert!(cat.static_state().slack[d], "dropper {d} slack at rest");
+    }
     let panto = LumpedPantograph::new(&LumpedConfig::default()).unwrap();
     let params = IntegrationParameters {
         record_energy: true,
@@ -57,6 +79,18 @@ fn undamped_energy_changes_only_by_the_work_of_the_forces() {
     // Printed for the docs: `cargo test ... --test energy -- --nocapture`.
     eprintln!("undamped relative imbalance {r:.2e}");
     assert!(r < 1e-9, "relative imbalance {r}");
+}
+
+#[test]
+fn energy_balance_holds_with_droppers_slack_at_rest() {
+    // Their balancing forces are held in the state, not among the step's forces: their
+    // constant work must still be booked.
+    for (alpha, beta) in [(0.0, 0.0), (0.0125, 1e-4)] {
+        let (e, _) = run_on(alpha, beta, 200.0, &[4, 13, 22]);
+        let r = imbalance(&e);
+        eprintln!("slack-at-rest relative imbalance {r:.2e}");
+        assert!(r < 1e-9, "relative imbalance {r}");
+    }
 }
 
 #[test]

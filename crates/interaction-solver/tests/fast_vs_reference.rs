@@ -4,7 +4,7 @@ use panhead_interaction_solver::reference::reference_contact_forces;
 use panhead_interaction_solver::{
     IntegrationParameters, LineGeometry, PantographRun, Simulation, SolverError, Structure,
 };
-use panhead_ocl_model::{Catenary, CatenaryConfig};
+use panhead_ocl_model::{Catenary, CatenaryConfig, InstallationSample, WearProfile};
 use panhead_pantograph::{FlexibleConfig, FlexiblePantograph, LumpedConfig, LumpedPantograph};
 
 fn small_catenary(spans: usize) -> Catenary {
@@ -50,6 +50,57 @@ fn lumped_pantograph_fast_equals_reference() {
     assert!(
         fast.slack_events.iter().any(|e| e.slack) && fast.slack_events.iter().any(|e| !e.slack)
     );
+}
+
+/// A 3-span catenary as installed with droppers `slack` (indices) 3 cm too long: they are
+/// slack at rest, before any pantograph comes.
+pub fn slack_at_rest(slack: &[usize]) -> Catenary {
+    let mut c = CatenaryConfig::default();
+    c.geometry.spans = 3;
+    c.mesh.contact_wire_elements = 2;
+    c.mesh.messenger_wire_elements = 1;
+    let nominal = Catenary::new(&c).unwrap();
+    let mut dl = vec![0.0; nominal.droppers().len()];
+    for &d in slack {
+        dl[d] = 0.03;
+    }
+    let sample = InstallationSample {
+        mast_height_offsets: vec![0.0; 2],
+        dropper_length_offsets: dl,
+        steady_arm_lateral_offsets: vec![0.0; 2],
+        wear: WearProfile {
+            spacing: 1.0,
+            depth: Vec::new(),
+        },
+    };
+    let cat = Catenary::with_installation(&c, &sample).unwrap();
+    for &d in slack {
+        assert!(cat.static_state().slack[d], "dropper {d} slack at rest");
+    }
+    cat
+}
+
+#[test]
+fn droppers_slack_at_rest_fast_equals_reference() {
+    // One slack dropper under the pantograph's path and two far ahead of it, at rest: the
+    // fast path holds their balancing forces in its state.
+    let cat = slack_at_rest(&[10, 20, 22]);
+    let panto = LumpedPantograph::new(&LumpedConfig::default()).unwrap();
+    let params = IntegrationParameters::default();
+    let run = [PantographRun {
+        model: &panto,
+        start: 60.0,
+        speed_kmh: 100.0,
+    }];
+    let geo = LineGeometry::straight();
+    let sim = Simulation::new(&cat, params).unwrap();
+    let fast = sim.run(&run, &geo, 0.8).unwrap();
+    let reference = reference_contact_forces(&cat, &params, &run, &geo, 0.8).unwrap();
+    let peak = reference[0].iter().copied().fold(0.0, f64::max);
+    let d = max_diff(&fast.contacts[0].force, &reference[0]);
+    // 1.03e-8 of the peak here; the path that carried the slack forces among the step's
+    // forces gave 1.06e-8 on the same run (the contact stiffness amplifies rounding).
+    assert!(d < 2e-8 * peak, "max difference {d} N of {peak} N");
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! run (`IntegrationParameters::rest_tolerance`).
 
 use panhead_interaction_solver::{IntegrationParameters, LineGeometry, PantographRun, Simulation};
-use panhead_ocl_model::{Catenary, CatenaryConfig};
+use panhead_ocl_model::{Catenary, CatenaryConfig, InstallationSample, WearProfile};
 use panhead_pantograph::{LumpedConfig, LumpedPantograph};
 
 #[test]
@@ -80,4 +80,45 @@ fn rows_at_rest_are_left_out_without_changing_the_run() {
         assert!(u.iter().all(|x| *x == u[0]), "a far steady arm moved");
         assert!(v.iter().all(|x| (x - u[0]).abs() < 1e-15));
     }
+}
+
+#[test]
+fn droppers_slack_at_rest_far_ahead_stay_out_of_the_passes() {
+    // Installation errors leave a few droppers slack at rest along a line; one 600 m ahead
+    // of the pantograph must not keep the rows between in every step.
+    let mut c = CatenaryConfig::default();
+    c.geometry.spans = 16;
+    c.mesh.contact_wire_elements = 4;
+    c.mesh.messenger_wire_elements = 2;
+    let nominal = Catenary::new(&c).unwrap();
+    let mut dl = vec![0.0; nominal.droppers().len()];
+    let far = 12 * 9 + 4; // mid-span of span 12, about 690 m
+    dl[far] = 0.03;
+    let sample = InstallationSample {
+        mast_height_offsets: vec![0.0; 15],
+        dropper_length_offsets: dl,
+        steady_arm_lateral_offsets: vec![0.0; 15],
+        wear: WearProfile {
+            spacing: 1.0,
+            depth: Vec::new(),
+        },
+    };
+    let cat = Catenary::with_installation(&c, &sample).unwrap();
+    assert!(
+        cat.static_state().slack[far],
+        "the dropper is slack at rest"
+    );
+    let panto = LumpedPantograph::new(&LumpedConfig::default()).unwrap();
+    let run = [PantographRun {
+        model: &panto,
+        start: 20.0,
+        speed_kmh: 100.0,
+    }];
+    let out = Simulation::new(&cat, IntegrationParameters::default())
+        .unwrap()
+        .run(&run, &LineGeometry::straight(), 0.4)
+        .unwrap();
+    let share = out.stats.rows_updated as f64 / (out.stats.steps * cat.dofs()) as f64;
+    eprintln!("with a dropper slack at rest 670 m ahead, passes covered {share:.3} of the rows");
+    assert!(share < 0.5, "passes covered {share} of the rows");
 }

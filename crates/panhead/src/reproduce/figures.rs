@@ -81,7 +81,10 @@ pub fn simulations(
         Some(f) => f,
         None => {
             let speeds = &profile.sweep_speeds_kmh;
-            progress.stage(&format!("figures: Fig. 18's sweep ({} speeds)", speeds.len()));
+            progress.stage(&format!(
+                "figures: Fig. 18's sweep ({} speeds)",
+                speeds.len()
+            ));
             let config = StaggerValidation {
                 line: profile.setup.line.clone(),
                 pantograph: profile.setup.pantograph.clone(),
@@ -91,7 +94,11 @@ pub fn simulations(
             };
             let m = speed_sweep(&config, threads, &|_, _| {})?;
             let f = Fig18 {
-                points: speeds.iter().zip(&m).map(|(&v, m)| (v, m.mean_max)).collect(),
+                points: speeds
+                    .iter()
+                    .zip(&m)
+                    .map(|(&v, m)| (v, m.mean_max))
+                    .collect(),
             };
             write_json(&p18, &f)?;
             f
@@ -256,7 +263,11 @@ fn fig18(f: &Fig18) -> Figure {
             vec![
                 series("leading", pick(0), Mark::Line),
                 series("trailing", pick(1), Mark::Line),
-                series("paper (leading)", vec![(40.0, 1.05), (300.0, 0.8)], Mark::Points),
+                series(
+                    "paper (leading)",
+                    vec![(40.0, 1.05), (300.0, 0.8)],
+                    Mark::Points,
+                ),
             ],
         )],
     }
@@ -264,46 +275,53 @@ fn fig18(f: &Fig18) -> Figure {
 
 fn fig20(outcomes: &[SpeedOutcome]) -> Figure {
     let mm = 1000.0;
-    let panel = |name: &str, pick: &dyn Fn(&SpeedOutcome) -> &super::RegressionOutcome, k: usize| {
-        let cv = |o: &SpeedOutcome| pick(o).cv.regression.clone().expect("regression");
-        let sc3 = |o: &SpeedOutcome| pick(o).sc3.regression.clone().expect("regression");
-        let paper: Vec<(f64, f64, [f64; 2])> = PAPER.regression[k]
-            .iter()
-            .filter_map(|&(v, r, lo, hi)| r.map(|r| (v - 8.0, r, [lo, hi])))
-            .collect();
-        xy(
-            &format!("({}) M_{name}", ["a", "b"][k]),
-            "speed (km/h)",
-            "RMSE (mm)",
-            vec![
-                series(
-                    "Scenario 1 CV",
-                    outcomes.iter().map(|o| (o.speed_kmh - 3.0, mm * cv(o).rmse)).collect(),
-                    Mark::ErrorBars(
+    let panel =
+        |name: &str, pick: &dyn Fn(&SpeedOutcome) -> &super::RegressionOutcome, k: usize| {
+            let cv = |o: &SpeedOutcome| pick(o).cv.regression.clone().expect("regression");
+            let sc3 = |o: &SpeedOutcome| pick(o).sc3.regression.clone().expect("regression");
+            let paper: Vec<(f64, f64, [f64; 2])> = PAPER.regression[k]
+                .iter()
+                .filter_map(|&(v, r, lo, hi)| r.map(|r| (v - 8.0, r, [lo, hi])))
+                .collect();
+            xy(
+                &format!("({}) M_{name}", ["a", "b"][k]),
+                "speed (km/h)",
+                "RMSE (mm)",
+                vec![
+                    series(
+                        "Scenario 1 CV",
                         outcomes
                             .iter()
-                            .map(|o| (mm * cv(o).rmse_ci95[0], mm * cv(o).rmse_ci95[1]))
+                            .map(|o| (o.speed_kmh - 3.0, mm * cv(o).rmse))
                             .collect(),
+                        Mark::ErrorBars(
+                            outcomes
+                                .iter()
+                                .map(|o| (mm * cv(o).rmse_ci95[0], mm * cv(o).rmse_ci95[1]))
+                                .collect(),
+                        ),
                     ),
-                ),
-                series(
-                    "Scenario 3",
-                    outcomes.iter().map(|o| (o.speed_kmh + 3.0, mm * sc3(o).rmse)).collect(),
-                    Mark::ErrorBars(
+                    series(
+                        "Scenario 3",
                         outcomes
                             .iter()
-                            .map(|o| (mm * sc3(o).rmse_ci95[0], mm * sc3(o).rmse_ci95[1]))
+                            .map(|o| (o.speed_kmh + 3.0, mm * sc3(o).rmse))
                             .collect(),
+                        Mark::ErrorBars(
+                            outcomes
+                                .iter()
+                                .map(|o| (mm * sc3(o).rmse_ci95[0], mm * sc3(o).rmse_ci95[1]))
+                                .collect(),
+                        ),
                     ),
-                ),
-                series(
-                    "paper, Scenario 1 CV",
-                    paper.iter().map(|p| (p.0, p.1)).collect(),
-                    Mark::ErrorBars(paper.iter().map(|p| (p.2[0], p.2[1])).collect()),
-                ),
-            ],
-        )
-    };
+                    series(
+                        "paper, Scenario 1 CV",
+                        paper.iter().map(|p| (p.0, p.1)).collect(),
+                        Mark::ErrorBars(paper.iter().map(|p| (p.2[0], p.2[1])).collect()),
+                    ),
+                ],
+            )
+        };
     Figure {
         name: "fig20".into(),
         grid: (1, 2),
@@ -326,7 +344,11 @@ fn fig21(outcomes: &[SpeedOutcome]) -> Figure {
         .map(|o| {
             let cv = o.sa.cv.classification.as_ref().expect("classification");
             let mut s = vec![
-                series(&format!("Scenario 2 CV (AUC-PR {:.3})", cv.aucpr), pr(cv), Mark::Line),
+                series(
+                    &format!("Scenario 2 CV (AUC-PR {:.3})", cv.aucpr),
+                    pr(cv),
+                    Mark::Line,
+                ),
                 series(
                     "Scenario 2 baseline",
                     vec![(0.0, cv.baseline), (1.0, cv.baseline)],
@@ -334,14 +356,23 @@ fn fig21(outcomes: &[SpeedOutcome]) -> Figure {
                 ),
             ];
             if let Some(c) = o.sa.sc3.as_ref().and_then(|s| s.classification.as_ref()) {
-                s.push(series(&format!("Scenario 3 (AUC-PR {:.3})", c.aucpr), pr(c), Mark::Line));
+                s.push(series(
+                    &format!("Scenario 3 (AUC-PR {:.3})", c.aucpr),
+                    pr(c),
+                    Mark::Line,
+                ));
                 s.push(series(
                     "Scenario 3 baseline",
                     vec![(0.0, c.baseline), (1.0, c.baseline)],
                     Mark::Dashed,
                 ));
             }
-            xy(&format!("M_SA, {} km/h", speed_key(o.speed_kmh)), "recall", "precision", s)
+            xy(
+                &format!("M_SA, {} km/h", speed_key(o.speed_kmh)),
+                "recall",
+                "precision",
+                s,
+            )
         })
         .collect();
     Figure {
@@ -355,7 +386,9 @@ fn fig21(outcomes: &[SpeedOutcome]) -> Figure {
 fn fig22(outcomes: &[SpeedOutcome]) -> Figure {
     let mut panels = Vec::new();
     for (name, pick) in [
-        ("F1", &|o: &SpeedOutcome| o.sa.f1 as (f64, panhead_ml::Confusion)),
+        ("F1", &|o: &SpeedOutcome| {
+            o.sa.f1 as (f64, panhead_ml::Confusion)
+        }),
         ("F2", &|o: &SpeedOutcome| o.sa.f2),
     ] as [(&str, &dyn Fn(&SpeedOutcome) -> (f64, panhead_ml::Confusion)); 2]
     {

@@ -171,11 +171,13 @@ fn speed_key(v: f64) -> String {
 pub fn run(args: ReproduceArgs, out: &mut Out) -> Result<bool, CliError> {
     let t0 = Instant::now();
     let profile = match &args.config {
-        Some(path) => toml::from_str::<Profile>(&read_text(path)?).map_err(|e| CliError::Input {
-            path: path.clone(),
-            line: 0,
-            message: e.to_string(),
-        })?,
+        Some(path) => {
+            toml::from_str::<Profile>(&read_text(path)?).map_err(|e| CliError::Input {
+                path: path.clone(),
+                line: 0,
+                message: e.to_string(),
+            })?
+        }
         None => Profile::named(&args.profile)?,
     };
     profile.validate()?;
@@ -275,7 +277,8 @@ fn claim(dir: &Path, profile: &Profile) -> Result<(), CliError> {
 
 /// The dataset folder of scenario `sc` at `speed`.
 fn dataset_dir(dir: &Path, sc: &str, speed: f64) -> PathBuf {
-    dir.join("datasets").join(format!("{sc}_{}", speed_key(speed)))
+    dir.join("datasets")
+        .join(format!("{sc}_{}", speed_key(speed)))
 }
 
 /// Generates (or resumes) every dataset; per speed the manifests of Scenarios 1–3.
@@ -358,7 +361,13 @@ fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), CliError> {
 }
 
 /// A table of a dataset folder as an ml dataset: `target` learnt, `ignore` left out.
-fn table(dir: &Path, file: &str, target: &str, task: Task, ignore: &[&str]) -> Result<Dataset, CliError> {
+fn table(
+    dir: &Path,
+    file: &str,
+    target: &str,
+    task: Task,
+    ignore: &[&str],
+) -> Result<Dataset, CliError> {
     let ignore: Vec<String> = ignore.iter().map(|s| s.to_string()).collect();
     Ok(Dataset::from_csv_ignoring(
         &dir.join(file),
@@ -405,7 +414,10 @@ fn models(
                 continue;
             }
         }
-        progress.stage(&format!("models: {target} at {key} km/h (Scenario 1, {} folds)", profile.folds));
+        progress.stage(&format!(
+            "models: {target} at {key} km/h (Scenario 1, {} folds)",
+            profile.folds
+        ));
         let ignore = ["run", other];
         let data = table(&sc1, "table3.csv", target, Task::Regression, &ignore)?;
         let (cv, model) = panhead_ml::train(&data, &params(profile.models.regression), &|_| {})?;
@@ -424,13 +436,19 @@ fn models(
     }
     let outcome_path = models.join(format!("sa_{key}.outcome.json"));
     let model_path = models.join(format!("sa_{key}.model.json"));
-    let sa = match (model_path.exists(), read_json::<ClassifierOutcome>(&outcome_path)?) {
+    let sa = match (
+        model_path.exists(),
+        read_json::<ClassifierOutcome>(&outcome_path)?,
+    ) {
         (true, Some(o)) => {
             progress.stage(&format!("models: sa at {key} km/h reused"));
             o
         }
         _ => {
-            progress.stage(&format!("models: sa at {key} km/h (Scenario 2, {} folds)", profile.folds));
+            progress.stage(&format!(
+                "models: sa at {key} km/h (Scenario 2, {} folds)",
+                profile.folds
+            ));
             let ignore = ["run", "x_m"];
             let data = table(&sc2, "table4.csv", "faulty", Task::Classification, &ignore)?;
             let (cv, model) =
@@ -448,7 +466,11 @@ fn models(
         st_amp: regression.next().expect("st_amp"),
         st_ct: regression.next().expect("st_ct"),
         sa,
-        detection: [stats(&manifests[0]), stats(&manifests[1]), stats(&manifests[2])],
+        detection: [
+            stats(&manifests[0]),
+            stats(&manifests[1]),
+            stats(&manifests[2]),
+        ],
     })
 }
 
@@ -469,14 +491,19 @@ fn classifier(
     let p = model.predict(&x)?;
     let f1 = (t1, panhead_ml::BinaryCurve::confusion(&labels, &p, t1));
     let f2 = (t2, panhead_ml::BinaryCurve::confusion(&labels, &p, t2));
-    let (scored, note, importance) = match Dataset::new(x, labels.clone(), "faulty", Task::Classification) {
-        Ok(held) => (
-            Some(score(model, &held, resamples, profile.seed)?),
-            None,
-            permutation_importance(model, &held, profile.importance_repeats, profile.seed)?,
-        ),
-        Err(e) => (None, Some(format!("Scenario 3 not scored: {e}")), Vec::new()),
-    };
+    let (scored, note, importance) =
+        match Dataset::new(x, labels.clone(), "faulty", Task::Classification) {
+            Ok(held) => (
+                Some(score(model, &held, resamples, profile.seed)?),
+                None,
+                permutation_importance(model, &held, profile.importance_repeats, profile.seed)?,
+            ),
+            Err(e) => (
+                None,
+                Some(format!("Scenario 3 not scored: {e}")),
+                Vec::new(),
+            ),
+        };
     Ok(ClassifierOutcome {
         cv,
         sc3: scored,

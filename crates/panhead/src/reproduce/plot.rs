@@ -143,10 +143,16 @@ pub fn write(figure: &Figure, dir: &Path) -> Result<[PathBuf; 2], CliError> {
     let png = dir.join(format!("{}.png", figure.name));
     let tmp_svg = dir.join(format!(".{}.tmp.svg", figure.name));
     let tmp_png = dir.join(format!(".{}.tmp.png", figure.name));
-    draw(figure, SVGBackend::new(&tmp_svg, (w, h)).into_drawing_area())
-        .map_err(|e| fail(&svg, e))?;
-    draw(figure, BitMapBackend::new(&tmp_png, (w, h)).into_drawing_area())
-        .map_err(|e| fail(&png, e))?;
+    draw(
+        figure,
+        SVGBackend::new(&tmp_svg, (w, h)).into_drawing_area(),
+    )
+    .map_err(|e| fail(&svg, e))?;
+    draw(
+        figure,
+        BitMapBackend::new(&tmp_png, (w, h)).into_drawing_area(),
+    )
+    .map_err(|e| fail(&png, e))?;
     for (tmp, path) in [(&tmp_svg, &svg), (&tmp_png, &png)] {
         std::fs::rename(tmp, path).map_err(|source| CliError::Io {
             path: path.clone(),
@@ -338,7 +344,10 @@ fn bar_panel<DB: DrawingBackend>(
         }
         let y = n - 1.0 - i as f64;
         chart
-            .draw_series([Rectangle::new([(0.0, y - 0.35), (*v, y + 0.35)], c.filled())])
+            .draw_series([Rectangle::new(
+                [(0.0, y - 0.35), (*v, y + 0.35)],
+                c.filled(),
+            )])
             .map_err(err)?;
         if s.is_finite() && *s > 0.0 {
             chart

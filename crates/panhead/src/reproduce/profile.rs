@@ -149,7 +149,11 @@ impl Profile {
                 .chars()
                 .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
         {
-            return bad("name", format!("{:?}", self.name), "letters, digits, - or _");
+            return bad(
+                "name",
+                format!("{:?}", self.name),
+                "letters, digits, - or _",
+            );
         }
         for (field, speeds, most) in [
             ("speeds_kmh", &self.speeds_kmh, 8),

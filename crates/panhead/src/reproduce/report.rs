@@ -155,7 +155,10 @@ pub fn markdown(
         s.push_str(&line);
         s.push('\n');
     };
-    push(&mut s, format!("# panhead reproduce: profile `{}`\n", profile.name));
+    push(
+        &mut s,
+        format!("# panhead reproduce: profile `{}`\n", profile.name),
+    );
     push(
         &mut s,
         format!(
@@ -181,7 +184,12 @@ pub fn markdown(
     } else {
         "cargo run --release -p panhead -- reproduce --config PROFILE.toml".into()
     };
-    push(&mut s, format!("Made by `{command}`; a rerun of it reuses the datasets and models in this folder.\n"));
+    push(
+        &mut s,
+        format!(
+            "Made by `{command}`; a rerun of it reuses the datasets and models in this folder.\n"
+        ),
+    );
     push(
         &mut s,
         format!(
@@ -193,7 +201,10 @@ pub fn markdown(
         push(&mut s, "Sizes below the paper's give wider intervals and weaker models; only the `paper` profile is comparable number for number.\n".into());
     }
 
-    push(&mut s, "## Stagger regressors (RMSE, mm, CI95 by percentile bootstrap)\n".into());
+    push(
+        &mut s,
+        "## Stagger regressors (RMSE, mm, CI95 by percentile bootstrap)\n".into(),
+    );
     push(&mut s, "Trained on Scenario 1 with cross-validation; scored on Scenario 3 (one disturbed steady arm per run), which they never saw.\n".into());
     push(&mut s, "| model | speed (km/h) | CV RMSE [CI95] | paper CV | Sc3 RMSE [CI95] | paper Sc3 (all speeds) | leader |".into());
     push(&mut s, "|---|---|---|---|---|---|---|".into());
@@ -220,8 +231,16 @@ pub fn markdown(
             );
         }
     }
-    let amp = mean(outcomes.iter().map(|o| mm * o.st_amp.cv.regression.as_ref().expect("r").rmse));
-    let ct = mean(outcomes.iter().map(|o| mm * o.st_ct.cv.regression.as_ref().expect("r").rmse));
+    let amp = mean(
+        outcomes
+            .iter()
+            .map(|o| mm * o.st_amp.cv.regression.as_ref().expect("r").rmse),
+    );
+    let ct = mean(
+        outcomes
+            .iter()
+            .map(|o| mm * o.st_ct.cv.regression.as_ref().expect("r").rmse),
+    );
     push(
         &mut s,
         format!(
@@ -229,7 +248,10 @@ pub fn markdown(
         ),
     );
 
-    push(&mut s, "## Faulty steady-arm classifier (AUC-PR, Davis–Goadrich as H2O)\n".into());
+    push(
+        &mut s,
+        "## Faulty steady-arm classifier (AUC-PR, Davis–Goadrich as H2O)\n".into(),
+    );
     push(&mut s, "Trained on Scenario 2 with stratified cross-validation; scored on Scenario 3. The F1 and F2 thresholds are the ones that maximise each score on the Scenario 2 out-of-fold predictions, applied unchanged to Scenario 3.\n".into());
     push(&mut s, "| speed (km/h) | Sc2 CV AUC-PR [CI95] (baseline) | paper | Sc3 AUC-PR [CI95] (baseline) | paper | leader |".into());
     push(&mut s, "|---|---|---|---|---|---|".into());
@@ -258,8 +280,15 @@ pub fn markdown(
             ),
         );
     }
-    let auc = mean(outcomes.iter().map(|o| o.sa.cv.classification.as_ref().expect("c").aucpr));
-    push(&mut s, format!("\nMean Scenario 2 CV AUC-PR: {auc:.3} (paper 0.952, aim ≥ 0.97).\n"));
+    let auc = mean(
+        outcomes
+            .iter()
+            .map(|o| o.sa.cv.classification.as_ref().expect("c").aucpr),
+    );
+    push(
+        &mut s,
+        format!("\nMean Scenario 2 CV AUC-PR: {auc:.3} (paper 0.952, aim ≥ 0.97).\n"),
+    );
     push(&mut s, "### Diagnosis on Scenario 3 (Fig. 22)\n".into());
     push(&mut s, "| speed (km/h) | threshold | TN | FP | FN | TP | faulty found | healthy kept | paper found (F2) |".into());
     push(&mut s, "|---|---|---|---|---|---|---|---|---|".into());
@@ -286,7 +315,10 @@ pub fn markdown(
         }
     }
 
-    push(&mut s, "\n## Datasets and steady-arm detection (§5.1.3)\n".into());
+    push(
+        &mut s,
+        "\n## Datasets and steady-arm detection (§5.1.3)\n".into(),
+    );
     push(&mut s, "| speed (km/h) | scenario | simulations | arms | missed | faulty arms | faulty found | false detections | observations |".into());
     push(&mut s, "|---|---|---|---|---|---|---|---|---|".into());
     for (o, m3) in outcomes.iter().zip(manifests) {
@@ -327,16 +359,34 @@ pub fn markdown(
                 .take(5)
                 .map(|i| format!("{} ({:+.3}{unit})", i.feature, scale * i.mean))
                 .collect();
-            push(&mut s, format!("- M_{name}, {} km/h: {}", speed_key(o.speed_kmh), if top.is_empty() { "not measured (Scenario 3 holds one class)".into() } else { top.join(", ") }));
+            push(
+                &mut s,
+                format!(
+                    "- M_{name}, {} km/h: {}",
+                    speed_key(o.speed_kmh),
+                    if top.is_empty() {
+                        "not measured (Scenario 3 holds one class)".into()
+                    } else {
+                        top.join(", ")
+                    }
+                ),
+            );
         }
     }
 
     push(&mut s, "\n## Figures\n".into());
     if figures.is_empty() {
-        push(&mut s, "The figures could not be drawn; the error is on stderr and in the exit status.\n".into());
+        push(
+            &mut s,
+            "The figures could not be drawn; the error is on stderr and in the exit status.\n"
+                .into(),
+        );
     }
     for (caption, stem) in figures {
-        push(&mut s, format!("![{caption}](figures/{stem}.svg)\n\n{caption} (PNG: `figures/{stem}.png`)\n"));
+        push(
+            &mut s,
+            format!("![{caption}](figures/{stem}.svg)\n\n{caption} (PNG: `figures/{stem}.png`)\n"),
+        );
     }
     s
 }
@@ -367,17 +417,44 @@ pub fn summary(
     };
     let rmse = |o: &SpeedOutcome, k: usize, cv: bool| {
         let r = if k == 0 { &o.st_amp } else { &o.st_ct };
-        let m = if cv { r.cv.regression.as_ref() } else { r.sc3.regression.as_ref() };
+        let m = if cv {
+            r.cv.regression.as_ref()
+        } else {
+            r.sc3.regression.as_ref()
+        };
         mm * m.expect("regression").rmse
     };
-    row(out, "St_amp RMSE, Sc1 CV (mm)", outcomes.iter().map(|o| rmse(o, 0, true)).collect(), "4.5 / 4.9 / 4.6")?;
-    row(out, "St_amp RMSE, Sc3 (mm)", outcomes.iter().map(|o| rmse(o, 0, false)).collect(), "about 7.2")?;
-    row(out, "St_ct RMSE, Sc1 CV (mm)", outcomes.iter().map(|o| rmse(o, 1, true)).collect(), "4.0 / 4.5 / —")?;
-    row(out, "St_ct RMSE, Sc3 (mm)", outcomes.iter().map(|o| rmse(o, 1, false)).collect(), "about 5.6")?;
+    row(
+        out,
+        "St_amp RMSE, Sc1 CV (mm)",
+        outcomes.iter().map(|o| rmse(o, 0, true)).collect(),
+        "4.5 / 4.9 / 4.6",
+    )?;
+    row(
+        out,
+        "St_amp RMSE, Sc3 (mm)",
+        outcomes.iter().map(|o| rmse(o, 0, false)).collect(),
+        "about 7.2",
+    )?;
+    row(
+        out,
+        "St_ct RMSE, Sc1 CV (mm)",
+        outcomes.iter().map(|o| rmse(o, 1, true)).collect(),
+        "4.0 / 4.5 / —",
+    )?;
+    row(
+        out,
+        "St_ct RMSE, Sc3 (mm)",
+        outcomes.iter().map(|o| rmse(o, 1, false)).collect(),
+        "about 5.6",
+    )?;
     row(
         out,
         "M_SA AUC-PR, Sc2 CV",
-        outcomes.iter().map(|o| o.sa.cv.classification.as_ref().expect("c").aucpr).collect(),
+        outcomes
+            .iter()
+            .map(|o| o.sa.cv.classification.as_ref().expect("c").aucpr)
+            .collect(),
         "0.970 / 0.952 / 0.934",
     )?;
     row(
@@ -385,7 +462,12 @@ pub fn summary(
         "M_SA AUC-PR, Sc3",
         outcomes
             .iter()
-            .map(|o| o.sa.sc3.as_ref().and_then(|s| s.classification.as_ref()).map_or(f64::NAN, |c| c.aucpr))
+            .map(|o| {
+                o.sa.sc3
+                    .as_ref()
+                    .and_then(|s| s.classification.as_ref())
+                    .map_or(f64::NAN, |c| c.aucpr)
+            })
             .collect(),
         "0.918 / 0.960 / 0.872",
     )?;
@@ -396,5 +478,8 @@ pub fn summary(
         "96 / 96 / 88.5",
     )?;
     out.line(format_args!("report: {}", dir.join("report.md").display()))?;
-    out.line(format_args!("results: {}", dir.join("results.json").display()))
+    out.line(format_args!(
+        "results: {}",
+        dir.join("results.json").display()
+    ))
 }
