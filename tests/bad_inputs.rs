@@ -279,6 +279,22 @@ const CASES: &[Case] = &[
         needle: "st_amp",
         no_output: Some("sim2"),
     },
+    // Messages that once blamed the wrong thing.
+    Case {
+        files: &[(
+            "d3.toml",
+            "[geometry]\ndropper_positions = [4.5, 27.5, 50.5]\n",
+        )],
+        args: &["validate", "static", "--config", "{d}/d3.toml"],
+        needle: "geometry.dropper_positions",
+        no_output: None,
+    },
+    Case {
+        files: &[("g0.toml", "gravity = 0.0\n")],
+        args: &["validate", "static", "--config", "{d}/g0.toml"],
+        needle: "`gravity` = 0",
+        no_output: None,
+    },
     // `panhead reproduce`: the profile is checked before any folder is made.
     Case {
         files: &[("rp1.toml", "name = \"x\"\nfoo = 1\n")],

@@ -53,11 +53,16 @@ fn csv_and_npy_give_the_same_sawp_of_a_sine() {
     std::fs::write(&csv, x.iter().map(|v| format!("{v}\n")).collect::<String>()).unwrap();
     let np = d.join("x.npy");
     std::fs::write(&np, npy(&x)).unwrap();
-    let (o1, o2) = (d.join("a.csv"), d.join("b.csv"));
+    // A .npy file under another name is known by its magic bytes.
+    let misnamed = d.join("x.bin");
+    std::fs::write(&misnamed, npy(&x)).unwrap();
+    let (o1, o2, o3) = (d.join("a.csv"), d.join("b.csv"), d.join("c.csv"));
     assert!(sawp(&csv, &o1).status.success());
     assert!(sawp(&np, &o2).status.success());
+    assert!(sawp(&misnamed, &o3).status.success());
     let a = std::fs::read_to_string(&o1).unwrap();
     assert_eq!(a, std::fs::read_to_string(&o2).unwrap());
+    assert_eq!(a, std::fs::read_to_string(&o3).unwrap());
     let v: Vec<f64> = a.lines().map(|l| l.parse().unwrap()).collect();
     assert_eq!(v.len(), 8000);
     assert!((v[4000] / 0.5 - 0.988).abs() < 0.01, "{}", v[4000]);
@@ -80,6 +85,14 @@ fn bad_files_name_the_line() {
         let err = String::from_utf8(o.stderr).unwrap();
         assert!(err.contains(needle), "{name}: {err}");
     }
+    // Binary that is not .npy: said so, not "stream did not contain valid UTF-8".
+    let p = d.join("binary.dat");
+    std::fs::write(&p, [0x00u8, 0xff, 0xfe, 0x10]).unwrap();
+    let err = String::from_utf8(sawp(&p, &out).stderr).unwrap();
+    assert!(
+        err.contains("neither text") && err.contains(".npy"),
+        "{err}"
+    );
     let p = d.join("bad.npy");
     std::fs::write(&p, b"not numpy").unwrap();
     assert!(String::from_utf8(sawp(&p, &out).stderr)

@@ -3,7 +3,8 @@
 //! Table 4 rows with their labels.
 
 use panhead_features::{
-    detect_steady_arms, table3, table4, table4_names, DetectionConfig, Extremum, Table3Config,
+    detect_steady_arms, table3, table4, table4_deviation, table4_deviation_names, table4_names,
+    DetectionConfig, Extremum, Table3Config,
 };
 use panhead_interaction_solver::{
     IntegrationParameters, LineGeometry, PantographRun, RunOutput, Simulation,
@@ -148,9 +149,13 @@ pub fn table3_names() -> Vec<String> {
         .collect()
 }
 
-/// Table 4's column names.
+/// Table 4's column names: the paper's 8, then the nominal-geometry extension
+/// (`nominal_y_m`, `leading_rt_dev_m`, `trailing_rt_dev_m`; see
+/// [`panhead_features::table4_deviation`]).
 pub fn table4_feature_names() -> Vec<String> {
-    table4_names("leading", "trailing")
+    let mut names = table4_names("leading", "trailing");
+    names.extend(table4_deviation_names("leading", "trailing"));
+    names
 }
 
 /// Runs and processes one simulation of `draw` on `setup`'s line; `keep_run` keeps the
@@ -203,9 +208,12 @@ pub fn simulate(
         },
     )?;
     let (from, to) = (windows.centre[0], windows.centre[windows.centre.len() - 1]);
-    let arms: Vec<ArmTruth> = (1..line.supports().len() - 1)
+    let supports: Vec<usize> = (1..line.supports().len() - 1)
         .filter(|&i| line.supports()[i] > from && line.supports()[i] < to)
-        .map(|i| ArmTruth {
+        .collect();
+    let arms: Vec<ArmTruth> = supports
+        .iter()
+        .map(|&i| ArmTruth {
             x_m: line.supports()[i],
             deviation_m: stagger.deviation(i),
             faulty: stagger.is_faulty(i, faulty_threshold),
@@ -239,7 +247,20 @@ pub fn simulate(
         });
     }
     let hits: Vec<_> = matched.iter().map(|(_, d)| *d).collect();
-    let rows = table4([&strips[0], &strips[1]], &hits, c.st_amp, c.st_ct)?;
+    let mut rows = table4([&strips[0], &strips[1]], &hits, c.st_amp, c.st_ct)?;
+    // The nominal-geometry extension: each arm's nominal lateral position and the
+    // deviation from it that each strip's Rt_stag indicates.
+    let nominal: Vec<f64> = matched
+        .iter()
+        .map(|(i, _)| stagger.nominal()[supports[*i]])
+        .collect();
+    let rt: [Vec<f64>; 2] = [0, 1].map(|s| rows.iter().map(|r| r[s]).collect());
+    for (row, extra) in rows
+        .iter_mut()
+        .zip(table4_deviation([&rt[0], &rt[1]], &nominal))
+    {
+        row.extend(extra);
+    }
     let table4 = matched
         .iter()
         .zip(rows)

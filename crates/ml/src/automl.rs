@@ -76,10 +76,11 @@ impl AutoMlParams {
                 pos.min(rows - pos)
             }
         };
-        let needed = if scheme == FoldAssignment::Stratified {
-            min_class
-        } else {
-            rows
+        // Every fold needs a row (regression), and for classification a row of each class
+        // whatever the scheme: a fold without positives makes its AUC-PR meaningless.
+        let needed = match data.task {
+            Task::Regression => rows,
+            Task::Classification => min_class,
         };
         if needed < self.folds {
             return Err(MlError::TooFewRows {

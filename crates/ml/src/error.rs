@@ -66,7 +66,7 @@ pub enum MlError {
         class: u8,
     },
     /// Too few rows for the requested folds.
-    #[error("{rows} rows cannot be split into {folds} folds: every fold needs at least one row (and, for classification, every class needs at least one row per fold for stratification, found {min_class} in the rarer class)")]
+    #[error("{rows} rows cannot be split into {folds} folds: every fold needs at least one row (and, for classification, a row of each class, found {min_class} in the rarer class)")]
     TooFewRows {
         /// Rows in the table.
         rows: usize,

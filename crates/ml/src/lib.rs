@@ -16,7 +16,7 @@
 //!    predictions with a non-negative linear metalearner ([`MetaLearner`]; logit inputs for
 //!    classification), scored by cross-validating the metalearner on the same folds.
 //! 5. The leaderboard ranks everything; [`train`] refits the leader on all rows.
-//! 6. A saved model is scored on held-out rows by [`score`] (the same metrics), and its
+//! 6. A saved model is scored on held-out rows by [`score()`] (the same metrics), and its
 //!    features ranked by [`permutation_importance`].
 //!
 //! ## Conventions

@@ -141,10 +141,21 @@ fn bad_input_gives_clear_errors() {
         "{e}"
     );
 
-    // Stratified folds need every class in every fold.
+    // Every fold needs every class, whatever the fold assignment (a fold without
+    // positives has no PR curve).
     let c = common::blobs(100, 0.05, 1);
-    let e = cross_validate(&c, &AutoMlParams::default(), &|_| {}).unwrap_err();
-    assert!(matches!(e, MlError::TooFewRows { .. }), "{e}");
+    for scheme in [
+        None,
+        Some(panhead_ml::FoldAssignment::Modulo),
+        Some(panhead_ml::FoldAssignment::Random),
+    ] {
+        let params = AutoMlParams {
+            fold_assignment: scheme,
+            ..AutoMlParams::default()
+        };
+        let e = cross_validate(&c, &params, &|_| {}).unwrap_err();
+        assert!(matches!(e, MlError::TooFewRows { .. }), "{scheme:?}: {e}");
+    }
 
     let e = cross_validate(
         &common::friedman(50, 0, 0.1, 1),

@@ -3,7 +3,7 @@
 //! Every field states its unit. Unknown keys are rejected, and [`CatenaryConfig::validate`]
 //! checks every value once, at the boundary, with an error naming the field and its range.
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::OclError;
 
@@ -13,9 +13,11 @@ use crate::OclError;
 pub struct CatenaryConfig {
     /// Span layout and design heights.
     pub geometry: GeometryConfig,
-    /// Contact wire (CW).
+    /// Contact wire (CW); keys left out keep the EN 50318 CW's values.
+    #[serde(deserialize_with = "contact_wire")]
     pub contact_wire: WireConfig,
-    /// Messenger wire (MW).
+    /// Messenger wire (MW); keys left out keep the EN 50318 MW's values.
+    #[serde(deserialize_with = "messenger_wire")]
     pub messenger_wire: WireConfig,
     /// Droppers.
     pub dropper: DropperConfig,
@@ -62,6 +64,35 @@ pub struct WireConfig {
     pub linear_mass: f64,
     /// Bending stiffness EI (N·m²), ≥ 0.
     pub bending_stiffness: f64,
+}
+
+/// A `[contact_wire]` or `[messenger_wire]` table with any of its keys.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WirePatch {
+    tension: Option<f64>,
+    linear_mass: Option<f64>,
+    bending_stiffness: Option<f64>,
+}
+
+impl WirePatch {
+    fn over(self, base: WireConfig) -> WireConfig {
+        WireConfig {
+            tension: self.tension.unwrap_or(base.tension),
+            linear_mass: self.linear_mass.unwrap_or(base.linear_mass),
+            bending_stiffness: self.bending_stiffness.unwrap_or(base.bending_stiffness),
+        }
+    }
+}
+
+// The two wires share a type but not their defaults, so a partial table is completed
+// from its own wire's.
+fn contact_wire<'de, D: Deserializer<'de>>(d: D) -> Result<WireConfig, D::Error> {
+    Ok(WirePatch::deserialize(d)?.over(CatenaryConfig::default().contact_wire))
+}
+
+fn messenger_wire<'de, D: Deserializer<'de>>(d: D) -> Result<WireConfig, D::Error> {
+    Ok(WirePatch::deserialize(d)?.over(CatenaryConfig::default().messenger_wire))
 }
 
 /// Droppers: bars that carry tension only.
@@ -354,7 +385,9 @@ impl CatenaryConfig {
             self.mesh.messenger_wire_elements,
             1,
         )?;
-        check_min("gravity", self.gravity, 0.0, true)?;
+        // The droppers are designed to carry the contact wire's weight: without gravity
+        // there is nothing to design them for.
+        check_min("gravity", self.gravity, 0.0, false)?;
         self.check_size()
     }
 

@@ -544,9 +544,14 @@ fn design(config: &CatenaryConfig, layout: &Layout) -> Result<Design, OclError> 
         let (cw_loads, q_cw) = loads_for_targets(&k, &f, &dofs, &targets)?;
         let tensions = &cw_loads[..droppers.len()];
         if let Some((i, t)) = tensions.iter().enumerate().find(|(_, t)| **t <= 0.0) {
+            let d = &droppers[i];
             return Err(OclError::Design(format!(
-                "dropper {i} at x = {} m would need a compressive force {t:.1} N",
-                droppers[i].x
+                "dropper {} of span {} (x = {} m) would need a compressive force {t:.1} N \
+                 to hold the contact wire at its design height: the wires' weight, presag and \
+                 dropper positions do not fit together",
+                d.index_in_span + 1,
+                d.span + 1,
+                d.x
             )));
         }
         // Step 2: the MW under the dropper tensions, at the encumbrance at every mast.

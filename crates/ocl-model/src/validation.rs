@@ -101,11 +101,21 @@ impl StaticReport {
 /// the central support, elasticities at that support and those droppers, with the test
 /// force [`ELASTICITY_FORCE`].
 pub fn static_validation(config: &CatenaryConfig) -> Result<StaticReport, OclError> {
-    if config.geometry.spans < 2 || config.geometry.dropper_positions.len() < 5 {
+    // Table 6 compares droppers 1–5 of a span after a central support.
+    if config.geometry.spans < 2 {
         return Err(OclError::InvalidParameter {
             field: "geometry.spans".into(),
             value: config.geometry.spans as f64,
-            allowed: "≥ 2, with at least 5 droppers per span, for the static validation".into(),
+            allowed: "≥ 2 for the static validation (a span after a central support)".into(),
+        });
+    }
+    if config.geometry.dropper_positions.len() < 5 {
+        return Err(OclError::InvalidParameter {
+            field: "geometry.dropper_positions".into(),
+            value: config.geometry.dropper_positions.len() as f64,
+            allowed:
+                "at least 5 droppers per span for the static validation (it checks droppers 1–5)"
+                    .into(),
         });
     }
     let cat = Catenary::new(config)?;

@@ -110,3 +110,26 @@ fn positions_outside_the_line_and_bad_forces() {
         Err(OclError::WrongLength { .. })
     ));
 }
+
+#[test]
+fn a_partial_wire_table_keeps_that_wires_other_defaults() {
+    // Once present, a table need not repeat every key: the rest keep their defaults, the
+    // contact wire's for the contact wire and the messenger wire's for the messenger wire.
+    let d = CatenaryConfig::default();
+    let c = CatenaryConfig::from_toml_str(
+        "[contact_wire]\ntension = 25000.0\n[messenger_wire]\nlinear_mass = 1.1\n",
+    )
+    .unwrap();
+    assert_eq!(c.contact_wire.tension, 25_000.0);
+    assert_eq!(c.contact_wire.linear_mass, d.contact_wire.linear_mass);
+    assert_eq!(
+        c.contact_wire.bending_stiffness,
+        d.contact_wire.bending_stiffness
+    );
+    assert_eq!(c.messenger_wire.linear_mass, 1.1);
+    assert_eq!(c.messenger_wire.tension, d.messenger_wire.tension);
+    assert_ne!(d.contact_wire.tension, d.messenger_wire.tension);
+    // Unknown keys are still refused.
+    let e = CatenaryConfig::from_toml_str("[contact_wire]\ntensoin = 1.0\n").unwrap_err();
+    assert!(e.to_string().contains("tensoin"), "{e}");
+}

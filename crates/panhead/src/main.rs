@@ -90,7 +90,8 @@ enum Command {
         /// Pantograph configuration (TOML); defaults to the paper's model.
         #[arg(long)]
         config: Option<PathBuf>,
-        /// Print one JSON object instead of text.
+        /// Print one JSON object instead of text: `{strip_mass_kg, strip_inertia_kgm2,
+        /// strip_modes_hz, system_modes_hz}`.
         #[arg(long)]
         json: bool,
     },
@@ -120,7 +121,10 @@ enum Validation {
         /// Catenary configuration (TOML); defaults to the EN 50318 simple AC catenary.
         #[arg(long)]
         config: Option<PathBuf>,
-        /// Print one JSON object instead of the table.
+        /// Print one JSON object instead of the table: `{droppers: [{index, length_mm,
+        /// standard_mm, paper_mm, error_mm, pass}], elasticity: [{position, mm_per_n,
+        /// standard_mm_per_n, paper_mm_per_n, error_mm_per_n, pass}]}`, `position` being
+        /// `"support"` or the dropper number.
         #[arg(long)]
         json: bool,
     },

@@ -90,7 +90,11 @@ pub struct SearchArgs {
     /// (classification).
     #[arg(long)]
     fold_assignment: Option<FoldAssignment>,
-    /// Print one JSON object instead of the table.
+    /// Print one JSON object instead of the table: `{task, metric, folds, fold_assignment,
+    /// seed, rows, leader, leaderboard: [{model, metric, seconds}], failed}` plus `rmse,
+    /// rmse_ci95` (regression) or `aucpr, aucpr_ci95, baseline, average_precision, auc, f1,
+    /// f2, f1_threshold, f2_threshold, confusion_f1, confusion_f2` (classification;
+    /// confusions as `{tn, fp, fn, tp}`).
     #[arg(long)]
     json: bool,
 }

@@ -13,7 +13,7 @@ use crate::error::{check_min, PantographError};
 
 /// A homogeneous rectangle: material and size.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct Graphite {
     /// Young's modulus (Pa).
     pub young_modulus: f64,
@@ -27,7 +27,7 @@ pub struct Graphite {
 
 /// The aluminium carrier's T profile.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct Carrier {
     /// Young's modulus (Pa).
     pub young_modulus: f64,

@@ -152,3 +152,13 @@ fn shapes_interpolate_and_reject_positions_off_the_strip() {
     assert!((l[0] - r[0]).abs() < 1e-9 && (l[1] + r[1]).abs() < 1e-9);
     assert!(s.shape(0.6).is_err() && s.shape(f64::NAN).is_err());
 }
+
+#[test]
+fn a_partial_section_table_keeps_its_other_defaults() {
+    let c = panhead_pantograph::FlexibleConfig::from_toml_str("[strip.graphite]\nheight = 0.015\n")
+        .unwrap();
+    let d = panhead_pantograph::FlexibleConfig::default();
+    assert_eq!(c.strip.graphite.height, 0.015);
+    assert_eq!(c.strip.graphite.density, d.strip.graphite.density);
+    assert_eq!(c.strip.carrier, d.strip.carrier);
+}

@@ -137,17 +137,26 @@ impl Progress {
         eprintln!("[{}] {text}", clock(self.start.elapsed().as_secs_f64()));
     }
 
-    /// `done` of `total` items, `fresh` of them done by this process since `since`.
-    fn count(&self, what: &str, done: u64, total: u64, fresh: u64, since: Instant) {
+    /// `done` of `total` items; the ETA from the work left (`work_left`, in the units of
+    /// `work_fresh`, what this process did since `since`).
+    fn count(
+        &self,
+        what: &str,
+        done: u64,
+        total: u64,
+        work_fresh: f64,
+        work_left: f64,
+        since: Instant,
+    ) {
         let mut last = self.last.lock().unwrap_or_else(|e| e.into_inner());
         let now = Instant::now();
         if done < total && last.is_some_and(|t| (now - t).as_secs_f64() < self.every) {
             return;
         }
         *last = Some(now);
-        let eta = if fresh > 0 && done < total {
-            let per = (now - since).as_secs_f64() / fresh as f64;
-            format!(", ETA {}", clock(per * (total - done) as f64))
+        let eta = if work_fresh > 0.0 && done < total {
+            let per = (now - since).as_secs_f64() / work_fresh;
+            format!(", ETA {}", clock(per * work_left))
         } else {
             String::new()
         };
@@ -289,9 +298,14 @@ fn datasets(
     progress: &Progress,
 ) -> Result<Vec<[Manifest; 3]>, CliError> {
     let total = profile.simulations();
+    // A run's cost is about its simulated time, i.e. 1/speed: the ETA weighs runs so.
+    let work_total: f64 = profile
+        .speeds_kmh
+        .iter()
+        .map(|v| (profile.runs.sc1 + profile.runs.sc2 + profile.runs.sc3) as f64 / v)
+        .sum();
     let since = Instant::now();
-    let mut before = 0;
-    let mut fresh_before = 0;
+    let (mut before, mut work_before, mut fresh_before) = (0, 0.0, 0.0);
     let mut out = Vec::new();
     progress.stage(&format!("datasets: {total} simulations"));
     for &speed in &profile.speeds_kmh {
@@ -310,14 +324,17 @@ fn datasets(
                 seed: profile.seed,
             };
             let first = Mutex::new(None::<u64>);
-            let fresh = Mutex::new(0u64);
+            let fresh = Mutex::new(0.0f64);
             let label = format!("datasets ({sc} at {} km/h)", speed_key(speed));
             let report = |done: u64, _: u64| {
-                let mut f = first.lock().unwrap_or_else(|e| e.into_inner());
-                let start = *f.get_or_insert(done);
-                let mut n = fresh.lock().unwrap_or_else(|e| e.into_inner());
-                *n = done - start;
-                progress.count(&label, before + done, total, fresh_before + *n, since);
+                let start = *first
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .get_or_insert(done);
+                let mut f = fresh.lock().unwrap_or_else(|e| e.into_inner());
+                *f = (done - start) as f64 / speed;
+                let left = work_total - work_before - done as f64 / speed;
+                progress.count(&label, before + done, total, fresh_before + *f, left, since);
             };
             let m = generate(
                 &dataset_dir(dir, sc, speed),
@@ -330,6 +347,7 @@ fn datasets(
                 &report,
             )?;
             before += count;
+            work_before += count as f64 / speed;
             fresh_before += fresh.into_inner().unwrap_or_else(|e| e.into_inner());
             three.push(m);
         }

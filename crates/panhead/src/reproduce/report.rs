@@ -10,16 +10,22 @@ use super::{speed_key, Profile, SpeedOutcome, Timings};
 use crate::error::CliError;
 use crate::output::Out;
 
+/// A regressor's CV RMSE at one speed: `(speed, RMSE mm, CI95 low, high)`; `None` where
+/// the paper gives no number.
+pub type PaperRmse = (f64, Option<f64>, f64, f64);
+
+/// The classifier at one speed: `(speed, Sc2 baseline, Sc2 AUC-PR, Sc3 baseline, Sc3
+/// AUC-PR, faulty arms found with F2 on Sc3 in %)`.
+pub type PaperSa = (f64, f64, f64, f64, f64, f64);
+
 /// The paper's results.
 pub struct Paper {
-    /// Per regressor (`St_amp`, `St_ct`): `(speed, CV RMSE mm, CI95 low, high)`; `None`
-    /// where the paper gives no number.
-    pub regression: [[(f64, Option<f64>, f64, f64); 3]; 2],
+    /// Per regressor (`St_amp`, `St_ct`), per speed.
+    pub regression: [[PaperRmse; 3]; 2],
     /// Scenario 3 RMSE (mm), over all speeds: `St_amp`, `St_ct`.
     pub sc3_rmse: [f64; 2],
-    /// Per speed: `(speed, Sc2 baseline, Sc2 AUC-PR, Sc3 baseline, Sc3 AUC-PR, faulty
-    /// arms found with F2 on Sc3 in %)`.
-    pub sa: [(f64, f64, f64, f64, f64, f64); 3],
+    /// Per speed.
+    pub sa: [PaperSa; 3],
 }
 
 /// The paper's numbers (its text, Fig. 20, Table 5, §5.2.2).
@@ -113,7 +119,7 @@ fn paper_regression(k: usize, speed: f64) -> String {
         .unwrap_or_else(|| "—".into())
 }
 
-fn paper_sa(speed: f64) -> Option<(f64, f64, f64, f64, f64, f64)> {
+fn paper_sa(speed: f64) -> Option<PaperSa> {
     PAPER.sa.iter().copied().find(|p| p.0 == speed)
 }
 
