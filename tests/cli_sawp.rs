@@ -26,10 +26,12 @@ fn sawp(input: &Path, out: &Path) -> std::process::Output {
 }
 
 fn npy(values: &[f64]) -> Vec<u8> {
-    let mut header = format!(
-        "{{'descr': '<f8', 'fortran_order': False, 'shape': ({},), }}",
-        values.len()
-    );
+    npy_as(values, "<f8", &format!("({},)", values.len()))
+}
+
+/// A `.npy` file of `values` with dtype `descr` (`<f8` or `<f4`) and shape `shape`.
+fn npy_as(values: &[f64], descr: &str, shape: &str) -> Vec<u8> {
+    let mut header = format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}");
     while (10 + header.len() + 1) % 64 != 0 {
         header.push(' ');
     }
@@ -38,9 +40,75 @@ fn npy(values: &[f64]) -> Vec<u8> {
     b.extend_from_slice(&(header.len() as u16).to_le_bytes());
     b.extend_from_slice(header.as_bytes());
     for v in values {
-        b.extend_from_slice(&v.to_le_bytes());
+        if descr == "<f4" {
+            b.extend_from_slice(&(*v as f32).to_le_bytes());
+        } else {
+            b.extend_from_slice(&v.to_le_bytes());
+        }
     }
     b
+}
+
+#[test]
+fn float32_and_one_column_npy_read_as_the_vector() {
+    let d = dir("npy-forms");
+    let x: Vec<f64> = (0..6000)
+        .map(|i| (std::f64::consts::TAU * 12.0 * i as f64 * 0.00025).sin())
+        .collect();
+    let read = |name: &str, bytes: Vec<u8>| -> Vec<f64> {
+        let p = d.join(name);
+        std::fs::write(&p, bytes).unwrap();
+        let out = d.join(format!("{name}.csv"));
+        let o = sawp(&p, &out);
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        std::fs::read_to_string(&out)
+            .unwrap()
+            .lines()
+            .map(|l| l.parse().unwrap())
+            .collect()
+    };
+    let base = read("f8.npy", npy(&x));
+    let n = x.len();
+    assert_eq!(
+        read("col.npy", npy_as(&x, "<f8", &format!("({n}, 1)"))),
+        base
+    );
+    assert_eq!(
+        read("row.npy", npy_as(&x, "<f8", &format!("(1, {n})"))),
+        base
+    );
+    let single = read("f4.npy", npy_as(&x, "<f4", &format!("({n},)")));
+    let peak = base.iter().copied().fold(0.0, f64::max);
+    for (a, b) in single.iter().zip(&base) {
+        assert!((a - b).abs() < 1e-5 * peak, "{a} vs {b}");
+    }
+    // Two columns are not one signal; a header claiming more data than the file holds is
+    // refused without allocating it.
+    for (name, bytes, needle) in [
+        (
+            "two.npy",
+            npy_as(&x, "<f8", &format!("({}, 2)", n / 2)),
+            "one column",
+        ),
+        (
+            "huge.npy",
+            npy_as(&x[..4], "<f8", "(99999999999,)"),
+            "float64",
+        ),
+        ("int.npy", npy_as(&x[..4], "<i8", "(4,)"), "float64"),
+    ] {
+        let p = d.join(name);
+        std::fs::write(&p, bytes).unwrap();
+        let o = sawp(&p, &d.join("x.csv"));
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(needle), "{name}: {err}");
+    }
+    std::fs::remove_dir_all(&d).ok();
 }
 
 #[test]

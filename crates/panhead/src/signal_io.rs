@@ -1,6 +1,9 @@
-//! Reading one signal from a CSV column or a `.npy` float64 vector, and writing one.
+//! Reading one signal from a CSV column or a `.npy` vector (ndarray-npy), and writing one.
 
 use std::path::Path;
+
+use ndarray::{ArrayView1, ArrayView2};
+use ndarray_npy::ViewNpyExt;
 
 use crate::error::CliError;
 
@@ -14,7 +17,7 @@ fn bad(path: &Path, line: usize, message: impl Into<String>) -> CliError {
 
 const NPY_MAGIC: &[u8] = b"\x93NUMPY";
 
-/// Reads a signal: `.npy` (little-endian float64, 1-D, C order) by its magic bytes or
+/// Reads a signal: `.npy` (float64 or float32, 1-D or one column) by its magic bytes or
 /// extension, otherwise text with one number per line (blank lines ignored; a single CSV
 /// column).
 pub fn read_signal(path: &Path) -> Result<Vec<f64>, CliError> {
@@ -63,62 +66,45 @@ pub fn read_signal(path: &Path) -> Result<Vec<f64>, CliError> {
     Ok(values)
 }
 
+/// A float vector of a `.npy` file (ndarray-npy): float64 or float32, 1-D or one column
+/// (or row) of a 2-D array, C or Fortran order, native byte order. The file's bytes are
+/// viewed in place, so a header that claims more data than the file holds is refused
+/// before any allocation.
 fn read_npy(path: &Path, bytes: &[u8]) -> Result<Vec<f64>, CliError> {
-    if bytes.len() < 10 || !bytes.starts_with(NPY_MAGIC) {
-        return Err(bad(path, 0, "not a .npy file (bad magic)"));
-    }
-    let (header_len, start) = match bytes[6] {
-        1 => (u16::from_le_bytes([bytes[8], bytes[9]]) as usize, 10),
-        2 | 3 if bytes.len() >= 12 => (
-            u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as usize,
-            12,
-        ),
-        v => return Err(bad(path, 0, format!("unsupported .npy version {v}"))),
+    // A view needs the data aligned for its element type; `fs::read` gives no promise.
+    let mut copy = Vec::new();
+    let buf = if bytes.as_ptr().align_offset(8) == 0 {
+        bytes
+    } else {
+        copy.resize(bytes.len() + 8, 0u8);
+        let k = copy.as_ptr().align_offset(8);
+        copy[k..k + bytes.len()].copy_from_slice(bytes);
+        &copy[k..k + bytes.len()]
     };
-    let end = start + header_len;
-    let header = bytes
-        .get(start..end)
-        .and_then(|h| std::str::from_utf8(h).ok())
-        .ok_or_else(|| bad(path, 0, "truncated .npy header"))?;
-    let compact: String = header.chars().filter(|c| !c.is_whitespace()).collect();
-    if !compact.contains("'descr':'<f8'") {
+    let values: Vec<f64> = if let Ok(a) = ArrayView1::<f64>::view_npy(buf) {
+        a.to_vec()
+    } else if let Ok(a) = ArrayView1::<f32>::view_npy(buf) {
+        a.iter().map(|&v| f64::from(v)).collect()
+    } else if let Ok(a) = ArrayView2::<f64>::view_npy(buf) {
+        one_column(path, a.shape())?;
+        a.iter().copied().collect()
+    } else if let Ok(a) = ArrayView2::<f32>::view_npy(buf) {
+        one_column(path, a.shape())?;
+        a.iter().map(|&v| f64::from(v)).collect()
+    } else {
+        let why = ArrayView1::<f64>::view_npy(buf)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
         return Err(bad(
             path,
             0,
-            format!("dtype must be little-endian float64 ('<f8'): {header}"),
+            format!(
+                "not a float64 or float32 vector (1-D, or one column of a 2-D array, in \
+                 this machine's byte order): {why}"
+            ),
         ));
-    }
-    if compact.contains("'fortran_order':True") {
-        return Err(bad(path, 0, "Fortran-ordered arrays are not supported"));
-    }
-    let shape = compact
-        .split("'shape':(")
-        .nth(1)
-        .and_then(|s| s.split(')').next())
-        .ok_or_else(|| bad(path, 0, "no shape in .npy header"))?;
-    let dims: Vec<&str> = shape.split(',').filter(|s| !s.is_empty()).collect();
-    if dims.len() != 1 {
-        return Err(bad(
-            path,
-            0,
-            format!("expected a 1-D vector, shape is ({shape})"),
-        ));
-    }
-    let n: usize = dims[0]
-        .parse()
-        .map_err(|_| bad(path, 0, format!("bad shape ({shape})")))?;
-    let data = &bytes[end..];
-    if data.len() != 8 * n {
-        return Err(bad(
-            path,
-            0,
-            format!("expected {n} float64 values, found {} bytes", data.len()),
-        ));
-    }
-    let values: Vec<f64> = data
-        .chunks_exact(8)
-        .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
-        .collect();
+    };
     if let Some(i) = values.iter().position(|v| !v.is_finite()) {
         return Err(bad(
             path,
@@ -127,6 +113,18 @@ fn read_npy(path: &Path, bytes: &[u8]) -> Result<Vec<f64>, CliError> {
         ));
     }
     Ok(values)
+}
+
+/// A 2-D signal must be one column or one row.
+fn one_column(path: &Path, shape: &[usize]) -> Result<(), CliError> {
+    if shape.iter().filter(|&&d| d > 1).count() > 1 {
+        return Err(bad(
+            path,
+            0,
+            format!("a 2-D array must be one column or one row, shape is {shape:?}"),
+        ));
+    }
+    Ok(())
 }
 
 /// Writes one value per line.
