@@ -2,6 +2,7 @@
 
 /// Everything that can go wrong when computing features.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum FeatureError {
     /// A parameter is outside its allowed range.
     #[error("invalid `{field}` = {value}: must be {allowed}")]

@@ -2,6 +2,7 @@
 
 /// Everything that can go wrong in an interaction run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SolverError {
     /// A parameter is outside its allowed range.
     #[error("invalid `{field}` = {value}: must be {allowed}")]

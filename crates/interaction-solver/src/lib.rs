@@ -57,6 +57,8 @@ mod step;
 pub mod structure;
 
 pub use error::SolverError;
+/// nalgebra, whose matrix and vector types appear in this crate's signatures.
+pub use nalgebra;
 pub use output::{
     ContactTrace, EnergyTrace, ObservedTrace, RunOutput, RunStats, SensorTrace, SlackEvent,
 };

@@ -2,6 +2,7 @@
 
 /// Everything that can go wrong when loading data, searching models or predicting.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum MlError {
     /// A file could not be read or written.
     #[error("{path}: {source}")]

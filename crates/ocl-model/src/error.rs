@@ -2,6 +2,7 @@
 
 /// Everything that can go wrong when building or solving a catenary model.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum OclError {
     /// A configuration value is outside its allowed range (or not finite).
     #[error("invalid `{field}` = {value}: must be {allowed}")]

@@ -2,6 +2,7 @@
 
 /// Everything that can go wrong when building or querying a pantograph model.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PantographError {
     /// A parameter is outside its allowed range (or not finite).
     #[error("invalid `{field}` = {value}: must be {allowed}")]

@@ -48,4 +48,6 @@ pub use lumped::{LumpedConfig, LumpedPantograph};
 pub use model::{
     accelerance, natural_frequencies, static_uplift, ContactPoint, Pantograph, Sensor,
 };
+/// nalgebra, whose matrix and vector types appear in this crate's signatures.
+pub use nalgebra;
 pub use strip::{StripConfig, StripModel};

@@ -2,6 +2,7 @@
 
 /// Everything that can go wrong in the wavelet stage.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum WaveletError {
     /// A parameter is outside its allowed range (or not finite).
     #[error("invalid `{field}` = {value}: must be {allowed}")]
