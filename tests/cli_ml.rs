@@ -83,6 +83,14 @@ fn assert_keys(v: &Value, keys: &[&str]) {
     }
 }
 
+/// The rows a `{tn, fp, fn, tp}` confusion matrix counts.
+fn confusion_total(c: &Value) -> u64 {
+    ["tn", "fp", "fn", "tp"]
+        .iter()
+        .map(|k| c[k].as_u64().unwrap())
+        .sum()
+}
+
 fn run_json(args: &[&str]) -> Value {
     let args = quick(args);
     json_of(&panhead(
@@ -135,12 +143,7 @@ fn cv_json_has_the_contract_keys() {
             "confusion_f2",
         ],
     );
-    let c = &v["confusion_f1"];
-    let total: u64 = ["tn", "fp", "fn", "tp"]
-        .iter()
-        .map(|k| c[k].as_u64().unwrap())
-        .sum();
-    assert_eq!(total, 150);
+    assert_eq!(confusion_total(&v["confusion_f1"]), 150);
 }
 
 #[test]
@@ -282,12 +285,7 @@ fn score_measures_a_saved_model_on_held_out_rows() {
                     "confusion",
                 ],
             );
-            let c = &v["confusion"];
-            let total: u64 = ["tn", "fp", "fn", "tp"]
-                .iter()
-                .map(|k| c[k].as_u64().unwrap())
-                .sum();
-            assert_eq!(total, 80);
+            assert_eq!(confusion_total(&v["confusion"]), 80);
             assert!(v["aucpr"].as_f64().unwrap() > v["baseline"].as_f64().unwrap());
         }
     }

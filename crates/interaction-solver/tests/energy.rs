@@ -6,10 +6,12 @@
 //! slack-balancing forces. The trace forms `E` from the state with fresh matrix products,
 //! so the check covers the influence columns, the active set and the banded solve.
 
+mod common;
+
 use panhead_interaction_solver::{
     EnergyTrace, IntegrationParameters, LineGeometry, PantographRun, Simulation,
 };
-use panhead_ocl_model::{Catenary, CatenaryConfig, InstallationSample, WearProfile};
+use panhead_ocl_model::CatenaryConfig;
 use panhead_pantograph::{LumpedConfig, LumpedPantograph};
 
 fn run(alpha: f64, beta: f64, speed_kmh: f64) -> (EnergyTrace, usize) {
@@ -24,24 +26,7 @@ fn run_on(alpha: f64, beta: f64, speed_kmh: f64, slack: &[usize]) -> (EnergyTrac
     c.mesh.messenger_wire_elements = 2;
     c.damping.alpha = alpha;
     c.damping.beta = beta;
-    let nominal = Catenary::new(&c).unwrap();
-    let mut dl = vec![0.0; nominal.droppers().len()];
-    for &d in slack {
-        dl[d] = 0.03;
-    }
-    let sample = InstallationSample {
-        mast_height_offsets: vec![0.0; 2],
-        dropper_length_offsets: dl,
-        steady_arm_lateral_offsets: vec![0.0; 2],
-        wear: WearProfile {
-            spacing: 1.0,
-            depth: Vec::new(),
-        },
-    };
-    let cat = Catenary::with_installation(&c, &sample).unwrap();
-    for &d in slack {
-        assert!(cat.static_state().slack[d], "dropper {d} slack at rest");
-    }
+    let cat = common::slack_at_rest(&c, slack);
     let panto = LumpedPantograph::new(&LumpedConfig::default()).unwrap();
     let params = IntegrationParameters {
         record_energy: true,

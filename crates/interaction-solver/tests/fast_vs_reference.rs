@@ -1,10 +1,12 @@
 //! The fast path against the full-system reference path, and against closed forms.
 
+mod common;
+
 use panhead_interaction_solver::reference::reference_contact_forces;
 use panhead_interaction_solver::{
     IntegrationParameters, LineGeometry, PantographRun, Simulation, SolverError, Structure,
 };
-use panhead_ocl_model::{Catenary, CatenaryConfig, InstallationSample, WearProfile};
+use panhead_ocl_model::{Catenary, CatenaryConfig};
 use panhead_pantograph::{FlexibleConfig, FlexiblePantograph, LumpedConfig, LumpedPantograph};
 
 fn small_catenary(spans: usize) -> Catenary {
@@ -52,32 +54,13 @@ fn lumped_pantograph_fast_equals_reference() {
     );
 }
 
-/// A 3-span catenary as installed with droppers `slack` (indices) 3 cm too long: they are
-/// slack at rest, before any pantograph comes.
-pub fn slack_at_rest(slack: &[usize]) -> Catenary {
+/// A 3-span catenary (coarse mesh) with droppers `slack` slack at rest.
+fn slack_at_rest(slack: &[usize]) -> Catenary {
     let mut c = CatenaryConfig::default();
     c.geometry.spans = 3;
     c.mesh.contact_wire_elements = 2;
     c.mesh.messenger_wire_elements = 1;
-    let nominal = Catenary::new(&c).unwrap();
-    let mut dl = vec![0.0; nominal.droppers().len()];
-    for &d in slack {
-        dl[d] = 0.03;
-    }
-    let sample = InstallationSample {
-        mast_height_offsets: vec![0.0; 2],
-        dropper_length_offsets: dl,
-        steady_arm_lateral_offsets: vec![0.0; 2],
-        wear: WearProfile {
-            spacing: 1.0,
-            depth: Vec::new(),
-        },
-    };
-    let cat = Catenary::with_installation(&c, &sample).unwrap();
-    for &d in slack {
-        assert!(cat.static_state().slack[d], "dropper {d} slack at rest");
-    }
-    cat
+    common::slack_at_rest(&c, slack)
 }
 
 #[test]

@@ -1,8 +1,10 @@
 //! Rows at rest ahead of the wave front are left out of the passes without changing the
 //! run (`IntegrationParameters::rest_tolerance`).
 
+mod common;
+
 use panhead_interaction_solver::{IntegrationParameters, LineGeometry, PantographRun, Simulation};
-use panhead_ocl_model::{Catenary, CatenaryConfig, InstallationSample, WearProfile};
+use panhead_ocl_model::{Catenary, CatenaryConfig};
 use panhead_pantograph::{LumpedConfig, LumpedPantograph};
 
 #[test]
@@ -90,24 +92,8 @@ fn droppers_slack_at_rest_far_ahead_stay_out_of_the_passes() {
     c.geometry.spans = 16;
     c.mesh.contact_wire_elements = 4;
     c.mesh.messenger_wire_elements = 2;
-    let nominal = Catenary::new(&c).unwrap();
-    let mut dl = vec![0.0; nominal.droppers().len()];
     let far = 12 * 9 + 4; // mid-span of span 12, about 690 m
-    dl[far] = 0.03;
-    let sample = InstallationSample {
-        mast_height_offsets: vec![0.0; 15],
-        dropper_length_offsets: dl,
-        steady_arm_lateral_offsets: vec![0.0; 15],
-        wear: WearProfile {
-            spacing: 1.0,
-            depth: Vec::new(),
-        },
-    };
-    let cat = Catenary::with_installation(&c, &sample).unwrap();
-    assert!(
-        cat.static_state().slack[far],
-        "the dropper is slack at rest"
-    );
+    let cat = common::slack_at_rest(&c, &[far]);
     let panto = LumpedPantograph::new(&LumpedConfig::default()).unwrap();
     let run = [PantographRun {
         model: &panto,

@@ -224,22 +224,20 @@ pub fn run(args: ReproduceArgs, out: &mut Out) -> Result<bool, CliError> {
     let t = Instant::now();
     let extra = figures::simulations(&dir, &profile, threads, &progress)?;
     timings.figures = t.elapsed().as_secs_f64();
-    timings.total = t0.elapsed().as_secs_f64();
-    let results = report::results_json(&profile, &outcomes, &timings);
-    write_file(
-        &dir.join("results.json"),
-        format!("{}\n", serde_json::to_string_pretty(&results)?).as_bytes(),
-    )?;
+    let write_results = |timings: &mut Timings| -> Result<(), CliError> {
+        timings.total = t0.elapsed().as_secs_f64();
+        let results = report::results_json(&profile, &outcomes, timings);
+        write_file(
+            &dir.join("results.json"),
+            format!("{}\n", serde_json::to_string_pretty(&results)?).as_bytes(),
+        )
+    };
+    write_results(&mut timings)?;
     let t = Instant::now();
     progress.stage("figures");
     let drawn = figures::draw_all(&dir, &profile, &outcomes, &extra);
     timings.figures += t.elapsed().as_secs_f64();
-    timings.total = t0.elapsed().as_secs_f64();
-    let results = report::results_json(&profile, &outcomes, &timings);
-    write_file(
-        &dir.join("results.json"),
-        format!("{}\n", serde_json::to_string_pretty(&results)?).as_bytes(),
-    )?;
+    write_results(&mut timings)?;
     let figures_list = drawn.as_ref().map(|v| v.as_slice()).unwrap_or(&[]);
     let text = report::markdown(&profile, &outcomes, &manifests, &timings, figures_list);
     write_file(&dir.join("report.md"), text.as_bytes())?;
