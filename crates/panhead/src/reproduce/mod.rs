@@ -41,7 +41,9 @@ pub struct ReproduceArgs {
     /// `paper` (3,900 simulations, the paper's model budget).
     #[arg(long, default_value = "smoke")]
     profile: String,
-    /// A profile from a TOML file instead (keys of `Profile`; missing keys take `smoke`'s).
+    /// A profile from a TOML file instead: `name`, `seed`, `speeds_kmh`, `[runs] sc1 sc2
+    /// sc3`, `folds`, `[models] regression classification`, `importance_repeats`,
+    /// `sweep_speeds_kmh`, `[setup]` (as in a scenario); missing keys take `smoke`'s.
     #[arg(long, conflicts_with = "profile")]
     config: Option<PathBuf>,
     /// Output folder (default `reproduce-<profile>`); a rerun reuses what it holds.
