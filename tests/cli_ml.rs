@@ -318,6 +318,26 @@ fn score_measures_a_saved_model_on_held_out_rows() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("target column `y`"));
+    // Columns the model does not read are left out, text included.
+    let annotated = d.join("annotated.csv");
+    std::fs::write(
+        &annotated,
+        "note,b,y,a
+first,0.2,0.3,0.1
+second,0.4,0.1,0.5
+",
+    )
+    .unwrap();
+    let o = panhead(&[
+        "ml",
+        "score",
+        "--model",
+        d.join("regression.json").to_str().unwrap(),
+        "--data",
+        annotated.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(json_of(&o)["rows"], 2);
 }
 
 #[test]

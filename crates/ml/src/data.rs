@@ -104,6 +104,23 @@ impl Features {
         table.features(&keep)
     }
 
+    /// As [`Features::from_csv_columns`], with the target column `target` read as well;
+    /// unlike a [`Dataset`], the target may hold a single class (held-out rows may).
+    pub fn from_csv_labelled(
+        path: &Path,
+        names: &[String],
+        target: &str,
+        task: Task,
+    ) -> Result<(Self, Vec<f64>)> {
+        let table = Table::read(path)?;
+        let t = table.target(target)?;
+        let keep = names
+            .iter()
+            .map(|n| table.column(n))
+            .collect::<Result<Vec<_>>>()?;
+        Ok((table.features(&keep)?, table.labels(t, task)?))
+    }
+
     /// Reads the columns `names` of a CSV file, in that order (the order a saved model
     /// reads them); other columns are left out. A missing column is an error naming it.
     pub fn from_csv_columns(path: &Path, names: &[String]) -> Result<Self> {
@@ -193,14 +210,7 @@ impl Dataset {
         ignore: &[String],
     ) -> Result<Self> {
         let table = Table::read(path)?;
-        let t = table
-            .header
-            .iter()
-            .position(|h| h == target)
-            .ok_or_else(|| MlError::MissingTarget {
-                target: target.into(),
-                columns: table.header.join(","),
-            })?;
+        let t = table.target(target)?;
         let dropped = ignore
             .iter()
             .map(|n| table.column(n))
@@ -209,29 +219,19 @@ impl Dataset {
             .filter(|&j| j != t && !dropped.contains(&j))
             .collect();
         let x = table.features(&keep)?;
-        let mut y = Vec::with_capacity(table.rows.len());
-        for (r, row) in table.rows.iter().enumerate() {
-            let cell = row[t].trim();
-            let v = match task {
-                Task::Regression => parse_number(cell),
-                Task::Classification => parse_label(cell),
-            };
-            y.push(v.ok_or_else(|| {
-                let (line, column, value) = (r + 2, target.to_string(), cell.to_string());
-                match task {
-                    Task::Regression => MlError::NonNumeric {
-                        line,
-                        column,
-                        value,
-                    },
-                    Task::Classification => MlError::BadLabel {
-                        line,
-                        column,
-                        value,
-                    },
-                }
-            })?);
-        }
+        let y = table.labels(t, task)?;
+        Dataset::new(x, y, target, task)
+    }
+
+    /// The features `names` (in that order, as a saved model reads them) and the target of
+    /// a CSV file; other columns are left out, whatever they hold.
+    pub fn from_csv_columns(
+        path: &Path,
+        names: &[String],
+        target: &str,
+        task: Task,
+    ) -> Result<Self> {
+        let (x, y) = Features::from_csv_labelled(path, names, target, task)?;
         Dataset::new(x, y, target, task)
     }
 
@@ -328,6 +328,47 @@ impl Table {
             header,
             rows,
         })
+    }
+
+    fn target(&self, target: &str) -> Result<usize> {
+        self.header
+            .iter()
+            .position(|h| h == target)
+            .ok_or_else(|| MlError::MissingTarget {
+                target: target.into(),
+                columns: self.header.join(","),
+            })
+    }
+
+    /// Column `t` as a target: finite numbers (regression) or class labels.
+    fn labels(&self, t: usize, task: Task) -> Result<Vec<f64>> {
+        let target = &self.header[t];
+        self.rows
+            .iter()
+            .enumerate()
+            .map(|(r, row)| {
+                let cell = row[t].trim();
+                let v = match task {
+                    Task::Regression => parse_number(cell),
+                    Task::Classification => parse_label(cell),
+                };
+                v.ok_or_else(|| {
+                    let (line, column, value) = (r + 2, target.clone(), cell.to_string());
+                    match task {
+                        Task::Regression => MlError::NonNumeric {
+                            line,
+                            column,
+                            value,
+                        },
+                        Task::Classification => MlError::BadLabel {
+                            line,
+                            column,
+                            value,
+                        },
+                    }
+                })
+            })
+            .collect()
     }
 
     fn column(&self, name: &str) -> Result<usize> {

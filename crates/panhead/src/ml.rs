@@ -171,13 +171,6 @@ fn with_progress<T>(
     Ok(out?)
 }
 
-/// Reads the model's features and target from `path`.
-pub fn held_out(model: &TrainedModel, path: &Path) -> Result<Dataset, CliError> {
-    let x = Features::from_csv_columns(path, &model.features)?;
-    let y = Dataset::from_csv(path, &model.target, model.task)?.y;
-    Ok(Dataset::new(x, y, &model.target, model.task)?)
-}
-
 fn score(
     model: &Path,
     data: &Path,
@@ -186,7 +179,7 @@ fn score(
     out: &mut Out,
 ) -> Result<(), CliError> {
     let model = TrainedModel::load(model)?;
-    let data = held_out(&model, data)?;
+    let data = Dataset::from_csv_columns(data, &model.features, &model.target, model.task)?;
     let s = panhead_ml::score(
         &model,
         &data,

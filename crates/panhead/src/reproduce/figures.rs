@@ -385,15 +385,9 @@ fn fig21(outcomes: &[SpeedOutcome]) -> Figure {
 
 fn fig22(outcomes: &[SpeedOutcome]) -> Figure {
     let mut panels = Vec::new();
-    for (name, pick) in [
-        ("F1", &|o: &SpeedOutcome| {
-            o.sa.f1 as (f64, panhead_ml::Confusion)
-        }),
-        ("F2", &|o: &SpeedOutcome| o.sa.f2),
-    ] as [(&str, &dyn Fn(&SpeedOutcome) -> (f64, panhead_ml::Confusion)); 2]
-    {
+    for (name, f2) in [("F1", false), ("F2", true)] {
         for o in outcomes {
-            let (t, c) = pick(o);
+            let (t, c) = if f2 { o.sa.f2 } else { o.sa.f1 };
             panels.push(Panel::Confusion {
                 title: format!("{name} (threshold {t:.3}), {} km/h", speed_key(o.speed_kmh)),
                 counts: [[c.tn, c.fp], [c.fn_, c.tp]],

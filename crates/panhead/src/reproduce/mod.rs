@@ -21,9 +21,7 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use clap::Args;
-use panhead_datasets::{
-    generate, DatasetSpec, DetectionStats, GenerateOptions, Manifest, Scenario,
-};
+use panhead_datasets::{generate, DatasetSpec, GenerateOptions, Manifest, Scenario};
 use panhead_ml::{
     permutation_importance, score, AutoMlParams, Confusion, CvReport, Dataset, Importance,
     ScoreReport, Task, TrainedModel,
@@ -77,8 +75,6 @@ pub struct ClassifierOutcome {
     pub sc3: Option<ScoreReport>,
     /// Why Scenario 3 could not be scored, when it could not.
     pub sc3_note: Option<String>,
-    /// Scenario 3's probabilities and labels, for the confusion matrices.
-    pub sc3_labels: Vec<f64>,
     /// Confusion on Scenario 3 at the F1-optimal threshold of the Scenario 2 CV.
     pub f1: (f64, Confusion),
     /// Confusion on Scenario 3 at the F2-optimal threshold of the Scenario 2 CV.
@@ -98,8 +94,6 @@ pub struct SpeedOutcome {
     pub st_ct: RegressionOutcome,
     /// `M_SA`.
     pub sa: ClassifierOutcome,
-    /// Detection statistics of Scenarios 1, 2 and 3.
-    pub detection: [DetectionStats; 3],
 }
 
 /// Wall-clock seconds of each stage (reused work costs nothing).
@@ -216,9 +210,8 @@ pub fn run(args: ReproduceArgs, out: &mut Out) -> Result<bool, CliError> {
         .build()
         .map_err(|e| CliError::Usage(format!("thread pool: {e}")))?;
     let mut outcomes = Vec::new();
-    for (k, &speed) in profile.speeds_kmh.iter().enumerate() {
-        let o = pool.install(|| models(&dir, &profile, speed, &manifests[k], &progress))?;
-        outcomes.push(o);
+    for &speed in &profile.speeds_kmh {
+        outcomes.push(pool.install(|| models(&dir, &profile, speed, &progress))?);
     }
     timings.models = t.elapsed().as_secs_f64();
 
@@ -395,12 +388,34 @@ fn table(
     )?)
 }
 
+/// The outcome of model `name` at speed `key`, read back when both its model file and its
+/// outcome file exist, else made by `make` (which saves the model to the path it is
+/// given) and written.
+fn cached<T: Serialize + DeserializeOwned>(
+    models: &Path,
+    name: &str,
+    key: &str,
+    progress: &Progress,
+    make: impl FnOnce(&Path) -> Result<T, CliError>,
+) -> Result<T, CliError> {
+    let outcome_path = models.join(format!("{name}_{key}.outcome.json"));
+    let model_path = models.join(format!("{name}_{key}.model.json"));
+    if model_path.exists() {
+        if let Some(o) = read_json(&outcome_path)? {
+            progress.stage(&format!("models: {name} at {key} km/h reused"));
+            return Ok(o);
+        }
+    }
+    let o = make(&model_path)?;
+    write_json(&outcome_path, &o)?;
+    Ok(o)
+}
+
 /// Trains (or reuses) the three models at `speed` and measures them.
 fn models(
     dir: &Path,
     profile: &Profile,
     speed: f64,
-    manifests: &[Manifest; 3],
     progress: &Progress,
 ) -> Result<SpeedOutcome, CliError> {
     let models = dir.join("models");
@@ -423,72 +438,48 @@ fn models(
     );
     let mut regression = Vec::new();
     for (target, other) in [("st_amp", "st_ct"), ("st_ct", "st_amp")] {
-        let outcome_path = models.join(format!("{target}_{key}.outcome.json"));
-        let model_path = models.join(format!("{target}_{key}.model.json"));
-        if model_path.exists() {
-            if let Some(o) = read_json::<RegressionOutcome>(&outcome_path)? {
-                progress.stage(&format!("models: {target} at {key} km/h reused"));
-                regression.push(o);
-                continue;
-            }
-        }
-        progress.stage(&format!(
-            "models: {target} at {key} km/h (Scenario 1, {} folds)",
-            profile.folds
-        ));
-        let ignore = ["run", other];
-        let data = table(&sc1, "table3.csv", target, Task::Regression, &ignore)?;
-        let (cv, model) = panhead_ml::train(&data, &params(profile.models.regression), &|_| {})?;
-        model.save(&model_path)?;
-        let held = table(&sc3, "table3.csv", target, Task::Regression, &ignore)?;
-        let sc3 = score(&model, &held, resamples, profile.seed)?;
-        let importance =
-            permutation_importance(&model, &held, profile.importance_repeats, profile.seed)?;
-        let o = RegressionOutcome {
-            cv,
-            sc3,
-            importance,
-        };
-        write_json(&outcome_path, &o)?;
-        regression.push(o);
-    }
-    let outcome_path = models.join(format!("sa_{key}.outcome.json"));
-    let model_path = models.join(format!("sa_{key}.model.json"));
-    let sa = match (
-        model_path.exists(),
-        read_json::<ClassifierOutcome>(&outcome_path)?,
-    ) {
-        (true, Some(o)) => {
-            progress.stage(&format!("models: sa at {key} km/h reused"));
-            o
-        }
-        _ => {
+        let o = cached(&models, target, &key, progress, |model_path| {
             progress.stage(&format!(
-                "models: sa at {key} km/h (Scenario 2, {} folds)",
+                "models: {target} at {key} km/h (Scenario 1, {} folds)",
                 profile.folds
             ));
-            let ignore = ["run", "x_m"];
-            let data = table(&sc2, "table4.csv", "faulty", Task::Classification, &ignore)?;
+            let ignore = ["run", other];
+            let data = table(&sc1, "table3.csv", target, Task::Regression, &ignore)?;
             let (cv, model) =
-                panhead_ml::train(&data, &params(profile.models.classification), &|_| {})?;
-            model.save(&model_path)?;
-            let o = classifier(&model, cv, &sc3, profile, resamples)?;
-            write_json(&outcome_path, &o)?;
-            o
-        }
-    };
-    let stats = |m: &Manifest| m.statistics.unwrap_or_default();
+                panhead_ml::train(&data, &params(profile.models.regression), &|_| {})?;
+            model.save(model_path)?;
+            let held = table(&sc3, "table3.csv", target, Task::Regression, &ignore)?;
+            Ok(RegressionOutcome {
+                cv,
+                sc3: score(&model, &held, resamples, profile.seed)?,
+                importance: permutation_importance(
+                    &model,
+                    &held,
+                    profile.importance_repeats,
+                    profile.seed,
+                )?,
+            })
+        })?;
+        regression.push(o);
+    }
+    let sa = cached(&models, "sa", &key, progress, |model_path| {
+        progress.stage(&format!(
+            "models: sa at {key} km/h (Scenario 2, {} folds)",
+            profile.folds
+        ));
+        let ignore = ["run", "x_m"];
+        let data = table(&sc2, "table4.csv", "faulty", Task::Classification, &ignore)?;
+        let (cv, model) =
+            panhead_ml::train(&data, &params(profile.models.classification), &|_| {})?;
+        model.save(model_path)?;
+        classifier(&model, cv, &sc3, profile, resamples)
+    })?;
     let mut regression = regression.into_iter();
     Ok(SpeedOutcome {
         speed_kmh: speed,
         st_amp: regression.next().expect("st_amp"),
         st_ct: regression.next().expect("st_ct"),
         sa,
-        detection: [
-            stats(&manifests[0]),
-            stats(&manifests[1]),
-            stats(&manifests[2]),
-        ],
     })
 }
 
@@ -504,37 +495,33 @@ fn classifier(
     let (t1, t2) = (c.f1.threshold, c.f2.threshold);
     // Scenario 3's rows as they are, whatever classes they hold.
     let path = sc3.join("table4.csv");
-    let x = panhead_ml::Features::from_csv_columns(&path, &model.features)?;
-    let labels = read_labels(&path)?;
+    let (x, labels) = panhead_ml::Features::from_csv_labelled(
+        &path,
+        &model.features,
+        "faulty",
+        Task::Classification,
+    )?;
     let p = model.predict(&x)?;
     let f1 = (t1, panhead_ml::BinaryCurve::confusion(&labels, &p, t1));
     let f2 = (t2, panhead_ml::BinaryCurve::confusion(&labels, &p, t2));
-    let (scored, note, importance) =
-        match Dataset::new(x, labels.clone(), "faulty", Task::Classification) {
-            Ok(held) => (
-                Some(score(model, &held, resamples, profile.seed)?),
-                None,
-                permutation_importance(model, &held, profile.importance_repeats, profile.seed)?,
-            ),
-            Err(e) => (
-                None,
-                Some(format!("Scenario 3 not scored: {e}")),
-                Vec::new(),
-            ),
-        };
+    let (scored, note, importance) = match Dataset::new(x, labels, "faulty", Task::Classification) {
+        Ok(held) => (
+            Some(score(model, &held, resamples, profile.seed)?),
+            None,
+            permutation_importance(model, &held, profile.importance_repeats, profile.seed)?,
+        ),
+        Err(e) => (
+            None,
+            Some(format!("Scenario 3 not scored: {e}")),
+            Vec::new(),
+        ),
+    };
     Ok(ClassifierOutcome {
         cv,
         sc3: scored,
         sc3_note: note,
-        sc3_labels: labels,
         f1,
         f2,
         importance,
     })
-}
-
-/// The `faulty` column of a Table 4 file.
-fn read_labels(path: &Path) -> Result<Vec<f64>, CliError> {
-    let x = panhead_ml::Features::from_csv_columns(path, &["faulty".to_string()])?;
-    Ok(x.values)
 }

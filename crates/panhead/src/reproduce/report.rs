@@ -83,7 +83,9 @@ pub fn results_json(profile: &Profile, outcomes: &[SpeedOutcome], t: &Timings) -
         }
         let cv = o.sa.cv.classification.as_ref().expect("classification");
         let sc3 = o.sa.sc3.as_ref().and_then(|s| s.classification.as_ref());
-        let labels = &o.sa.sc3_labels;
+        // Sc3's share of faulty rows, from any of its confusions (they count every row).
+        let c = &o.sa.f1.1;
+        let baseline = (c.tp + c.fn_) as f64 / (c.tp + c.fn_ + c.fp + c.tn) as f64;
         sa.insert(
             key,
             json!({
@@ -91,7 +93,7 @@ pub fn results_json(profile: &Profile, outcomes: &[SpeedOutcome], t: &Timings) -
                 "cv_aucpr_ci95": [num(cv.aucpr_ci95[0]), num(cv.aucpr_ci95[1])],
                 "sc3_aucpr": sc3.map_or(Value::Null, |c| num(c.aucpr)),
                 "sc3_aucpr_ci95": sc3.map_or(json!([null, null]), |c| json!([num(c.aucpr_ci95[0]), num(c.aucpr_ci95[1])])),
-                "baseline": num(panhead_ml::baseline(labels)),
+                "baseline": num(baseline),
                 "f1": confusion_json(o.sa.f1.0, &o.sa.f1.1),
                 "f2": confusion_json(o.sa.f2.0, &o.sa.f2.1),
             }),
