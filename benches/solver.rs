@@ -5,7 +5,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use panhead_interaction_solver::{
-    IntegrationParameters, LineGeometry, PantographRun, RunSpec, Simulation, LANES,
+    IntegrationParameters, LineGeometry, PantographRun, RunSpec, Simulation, SpeedProfile, LANES,
 };
 use panhead_ocl_model::{Catenary, CatenaryConfig};
 use panhead_pantograph::{FlexibleConfig, FlexiblePantograph};
@@ -19,7 +19,7 @@ fn bench(c: &mut Criterion) {
     let run = [PantographRun {
         model: &panto,
         start: 5.0,
-        speed_kmh: 300.0,
+        speed: SpeedProfile::constant(300.0),
     }];
     c.bench_function("paper_line_300kmh_400_steps", |b| {
         b.iter(|| sim.run(&run, &LineGeometry::straight(), 0.1).unwrap())
@@ -30,7 +30,7 @@ fn bench(c: &mut Criterion) {
             pantographs: vec![PantographRun {
                 model: &panto,
                 start: 5.0,
-                speed_kmh: 296.0 + k as f64,
+                speed: SpeedProfile::constant(296.0 + k as f64),
             }],
             geometry: LineGeometry::straight(),
             duration: 0.1,

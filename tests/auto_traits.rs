@@ -35,7 +35,7 @@ fn shared_types_are_send_and_sync() {
 #[test]
 fn one_simulation_serves_threads() {
     use panhead_interaction_solver::{
-        IntegrationParameters, LineGeometry, PantographRun, Simulation,
+        IntegrationParameters, LineGeometry, PantographRun, Simulation, SpeedProfile,
     };
     let mut config = panhead_ocl_model::CatenaryConfig::default();
     config.geometry.spans = 3;
@@ -47,7 +47,7 @@ fn one_simulation_serves_threads() {
         let p = [PantographRun {
             model: &panto,
             start: 10.0,
-            speed_kmh: speed,
+            speed: SpeedProfile::constant(speed),
         }];
         sim.run(&p, &LineGeometry::straight(), 0.5)
             .unwrap()

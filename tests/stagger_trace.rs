@@ -18,6 +18,7 @@
 use panhead_datasets::trends::correlation;
 use panhead_interaction_solver::{
     IntegrationParameters, LineGeometry, PantographRun, RunOutput, SensorTrace, Simulation,
+    SpeedProfile,
 };
 use panhead_ocl_model::{Catenary, CatenaryConfig, StaggerConfig, StaggerGeometry};
 use panhead_pantograph::{FlexibleConfig, FlexiblePantograph};
@@ -61,7 +62,7 @@ impl<'c> Line<'c> {
         let run = [PantographRun {
             model: &panto,
             start: first + MARGIN,
-            speed_kmh,
+            speed: SpeedProfile::constant(speed_kmh),
         }];
         let duration = (last - first - 2.0 * MARGIN) / (speed_kmh / 3.6);
         self.sim.run(&run, &geometry, duration).unwrap()

@@ -7,7 +7,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use panhead_interaction_solver::{
-    IntegrationParameters, LineGeometry, PantographRun, RunOutput, RunSpec, Simulation, LANES,
+    IntegrationParameters, LineGeometry, PantographRun, RunOutput, RunSpec, Simulation,
+    SpeedProfile, LANES,
 };
 use panhead_ocl_model::{StaggerGeometry, WearProfile};
 use panhead_pantograph::{FlexibleConfig, FlexiblePantograph};
@@ -81,7 +82,7 @@ pub fn run_cases<T: Send>(
                 pantographs: vec![PantographRun {
                     model: &pantographs[i],
                     start: line.run_start(),
-                    speed_kmh: cases[i].speed_kmh,
+                    speed: SpeedProfile::constant(cases[i].speed_kmh),
                 }],
                 geometry: LineGeometry {
                     lateral: &laterals[k],

@@ -7,7 +7,7 @@ use panhead_features::{
     DetectionConfig, Extremum, Table3Config,
 };
 use panhead_interaction_solver::{
-    IntegrationParameters, LineGeometry, PantographRun, RunOutput, Simulation,
+    IntegrationParameters, LineGeometry, PantographRun, RunOutput, Simulation, SpeedProfile,
 };
 use panhead_ocl_model::{LineCounts, StaggerConfig, StaggerGeometry};
 use panhead_pantograph::{FlexibleConfig, FlexiblePantograph};
@@ -188,7 +188,7 @@ pub fn simulate(
         &[PantographRun {
             model: &panto,
             start: line.run_start(),
-            speed_kmh: c.speed_kmh,
+            speed: SpeedProfile::constant(c.speed_kmh),
         }],
         &LineGeometry {
             lateral: &lateral,

@@ -27,6 +27,7 @@ use panhead_pantograph::{
 
 use crate::{
     IntegrationParameters, LineGeometry, PantographRun, RunOutput, Simulation, SolverError,
+    SpeedProfile,
 };
 
 /// The reference case's layout (the parameter sheet leaves these open).
@@ -298,12 +299,12 @@ fn simulate(
         PantographRun {
             model: &lead,
             start: case.start + case.spacing,
-            speed_kmh,
+            speed: SpeedProfile::constant(speed_kmh),
         },
         PantographRun {
             model: &trail,
             start: case.start,
-            speed_kmh,
+            speed: SpeedProfile::constant(speed_kmh),
         },
     ];
     let duration = (case.section.1 + 10.0 - case.start) / (speed_kmh / 3.6);

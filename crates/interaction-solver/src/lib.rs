@@ -48,6 +48,7 @@
 pub mod en50318;
 mod error;
 pub mod influence;
+pub mod motion;
 pub mod output;
 pub mod params;
 pub mod reference;
@@ -57,6 +58,7 @@ mod step;
 pub mod structure;
 
 pub use error::SolverError;
+pub use motion::{ProfileBasis, SpeedProfile, Trajectory};
 /// nalgebra, whose matrix and vector types appear in this crate's signatures.
 pub use nalgebra;
 pub use output::{

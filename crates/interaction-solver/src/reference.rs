@@ -80,8 +80,11 @@ pub fn reference_contact_forces(
         // Gap rows D_c (gap = D_c·q + base − wear).
         let mut rows = Vec::with_capacity(ncontacts);
         for ((pr, p), &o) in pantographs.iter().zip(&start.pantographs).zip(&offsets) {
+            // The static uplift at this step's speed.
+            let f_sta = p.static_force_at(pr.model, t)?;
+            f.rows_mut(o, f_sta.len()).copy_from(f_sta.as_ref());
             for (ci, &off) in p.offsets.iter().enumerate() {
-                let x = p.start + off + p.speed * t;
+                let x = p.position(off, t);
                 let wp = structure.contact_point(x)?;
                 let mut d = DVector::zeros(n);
                 for (&dof, w) in wp.dofs.iter().zip(&wp.weights) {

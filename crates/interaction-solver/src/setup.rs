@@ -3,18 +3,33 @@
 use nalgebra::{DMatrix, DVector};
 use panhead_pantograph::Pantograph;
 
-use crate::error::{check_min, SolverError};
+use crate::error::SolverError;
+use crate::motion::{SpeedProfile, Trajectory};
 use crate::structure::Structure;
 
-/// One pantograph running along the line at constant speed.
-#[derive(Clone, Copy)]
+/// One pantograph running along the line.
+#[derive(Clone)]
 pub struct PantographRun<'a> {
     /// The model.
     pub model: &'a (dyn Pantograph + Sync),
-    /// Reference position at t = 0 (m); contact `c` is at `start + offset_c + V·t`.
+    /// Reference position at t = 0 (m); contact `c` is at `start + offset_c + s(t)`, with
+    /// `s(t)` the distance travelled.
     pub start: f64,
-    /// Speed (km/h), > 0; also sets its static uplift.
-    pub speed_kmh: f64,
+    /// Its speed (km/h, > 0 and below the wire's wave speed): constant
+    /// ([`SpeedProfile::constant`]) or a profile. The speed also sets its static uplift,
+    /// step by step when it varies.
+    pub speed: SpeedProfile,
+}
+
+impl<'a> PantographRun<'a> {
+    /// A pantograph at constant speed (km/h).
+    pub fn constant(model: &'a (dyn Pantograph + Sync), start: f64, speed_kmh: f64) -> Self {
+        Self {
+            model,
+            start,
+            speed: SpeedProfile::constant(speed_kmh),
+        }
+    }
 }
 
 /// The line's geometry seen by the contact points: lateral CW position and wear.
@@ -37,7 +52,7 @@ impl LineGeometry<'static> {
 
 /// Per-pantograph constants and its initial state.
 pub(crate) struct PantoSetup {
-    pub speed: f64,
+    pub trajectory: Trajectory,
     pub start: f64,
     pub offsets: Vec<f64>,
     pub mass: DMatrix<f64>,
@@ -49,6 +64,27 @@ pub(crate) struct PantoSetup {
     pub q0: DVector<f64>,
     /// Initial force of each contact (N).
     pub forces: Vec<f64>,
+}
+
+impl PantoSetup {
+    /// Position of the contact at `offset` (m) at time `t` (s).
+    pub fn position(&self, offset: f64, t: f64) -> f64 {
+        self.trajectory.position(t) + offset
+    }
+
+    /// The static uplift's generalized force at time `t`: the initial one at constant
+    /// speed, else the model's at the speed of the moment.
+    pub fn static_force_at<'s>(
+        &'s self,
+        model: &dyn Pantograph,
+        t: f64,
+    ) -> Result<std::borrow::Cow<'s, DVector<f64>>, SolverError> {
+        Ok(if self.trajectory.is_constant() {
+            std::borrow::Cow::Borrowed(&self.f_sta)
+        } else {
+            std::borrow::Cow::Owned(model.static_force(self.trajectory.speed_kmh(t))?)
+        })
+    }
 }
 
 /// The pantographs placed, and the catenary's initial state under their contact forces.
@@ -77,21 +113,23 @@ pub(crate) fn setup_pantographs(
     let mut out = Vec::with_capacity(pantographs.len());
     let mut solved = Vec::with_capacity(pantographs.len());
     for (k, p) in pantographs.iter().enumerate() {
-        check_min("speed_kmh", p.speed_kmh, 0.0, true)?;
-        let speed = p.speed_kmh / 3.6;
-        if speed >= c {
+        p.speed.validate(&format!("pantographs[{k}].speed"))?;
+        let top = p.speed.max_speed_kmh();
+        if top / 3.6 >= c {
             return Err(SolverError::InvalidParameter {
-                field: format!("pantographs[{k}].speed_kmh"),
-                value: p.speed_kmh,
+                field: format!("pantographs[{k}].speed"),
+                value: top,
                 allowed: format!(
                     "below the wave speed of the contact wire, {:.1} km/h",
                     3.6 * c
                 ),
             });
         }
+        let trajectory = p.speed.trajectory(p.start)?;
+        let speed_kmh = trajectory.speed_kmh(0.0);
         let offsets: Vec<f64> = p.model.contacts().iter().map(|c| c.offset).collect();
         for &o in &offsets {
-            for x in [p.start + o, p.start + o + speed * duration] {
+            for x in [p.start + o, trajectory.position(duration) + o] {
                 if !(x >= xmin && x <= xmax) {
                     return Err(SolverError::OutsideLine {
                         pantograph: k,
@@ -102,7 +140,7 @@ pub(crate) fn setup_pantographs(
                 }
             }
         }
-        let f_sta = p.model.static_force(p.speed_kmh)?;
+        let f_sta = p.model.static_force(speed_kmh)?;
         let uplift = f_sta.sum();
         let kp = p.model.stiffness().clone().lu();
         let solve = |r: &DVector<f64>| {
@@ -129,7 +167,7 @@ pub(crate) fn setup_pantographs(
             .collect::<Result<_, _>>()?;
         let cols: Vec<DVector<f64>> = rows.iter().map(solve).collect::<Result<_, _>>()?;
         out.push(PantoSetup {
-            speed,
+            trajectory,
             start: p.start,
             forces: vec![uplift / offsets.len() as f64; offsets.len()],
             offsets,

@@ -303,13 +303,14 @@ impl<'s> Simulation<'s> {
                     .setups
                     .iter()
                     .zip(&lane.pstate)
-                    .map(|(ps, st)| {
-                        let r = &ps.f_sta
+                    .zip(&specs[l].pantographs)
+                    .map(|((ps, st), pr)| {
+                        let r = ps.static_force_at(pr.model, t)?.as_ref()
                             + &ps.mass * (&st.q * a0 + &st.v * a2 + &st.a)
                             + &ps.damping * (&st.q * a1 + &st.v);
-                        &st.kint_inv * r
+                        Ok(&st.kint_inv * r)
                     })
-                    .collect();
+                    .collect::<Result<_, SolverError>>()?;
                 if lane.active.len() != cs.len() {
                     lane.active = vec![true; cs.len()];
                 }
@@ -915,7 +916,7 @@ impl Lane {
         let mut contacts = Vec::new();
         for (k, (pr, ps)) in spec.pantographs.iter().zip(&self.setups).enumerate() {
             for (ci, &o) in ps.offsets.iter().enumerate() {
-                let x = ps.start + o + ps.speed * t;
+                let x = ps.position(o, t);
                 let y = (spec.geometry.lateral)(x);
                 let wp = structure.contact_point(x)?;
                 contacts.push((
@@ -965,7 +966,7 @@ impl Lane {
             let ps = &self.setups[*k];
             self.out.sensors[si]
                 .x
-                .push(ps.start + ps.offsets[sensor.contact] + ps.speed * t);
+                .push(ps.position(ps.offsets[sensor.contact], t));
             self.out.sensors[si]
                 .acceleration
                 .push(row.dot(&self.pstate[*k].a));

@@ -9,7 +9,7 @@
 mod common;
 
 use panhead_interaction_solver::{
-    EnergyTrace, IntegrationParameters, LineGeometry, PantographRun, Simulation,
+    EnergyTrace, IntegrationParameters, LineGeometry, PantographRun, Simulation, SpeedProfile,
 };
 use panhead_ocl_model::CatenaryConfig;
 use panhead_pantograph::{LumpedConfig, LumpedPantograph};
@@ -36,7 +36,7 @@ fn run_on(alpha: f64, beta: f64, speed_kmh: f64, slack: &[usize]) -> (EnergyTrac
     let runs = [PantographRun {
         model: &panto,
         start: 20.0,
-        speed_kmh,
+        speed: SpeedProfile::constant(speed_kmh),
     }];
     let out = sim.run(&runs, &LineGeometry::straight(), 1.0).unwrap();
     (out.energy.unwrap(), out.slack_events.len())

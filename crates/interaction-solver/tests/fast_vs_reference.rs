@@ -4,10 +4,13 @@ mod common;
 
 use panhead_interaction_solver::reference::reference_contact_forces;
 use panhead_interaction_solver::{
-    IntegrationParameters, LineGeometry, PantographRun, Simulation, SolverError, Structure,
+    IntegrationParameters, LineGeometry, PantographRun, Simulation, SolverError, SpeedProfile,
+    Structure,
 };
 use panhead_ocl_model::{Catenary, CatenaryConfig};
-use panhead_pantograph::{FlexibleConfig, FlexiblePantograph, LumpedConfig, LumpedPantograph};
+use panhead_pantograph::{
+    FlexibleConfig, FlexiblePantograph, LumpedConfig, LumpedPantograph, Pantograph,
+};
 
 fn small_catenary(spans: usize) -> Catenary {
     mesh_catenary(spans, 2, 1)
@@ -38,7 +41,7 @@ fn lumped_pantograph_fast_equals_reference() {
     let run = [PantographRun {
         model: &panto,
         start: 20.0,
-        speed_kmh: 100.0,
+        speed: SpeedProfile::constant(100.0),
     }];
     let geo = LineGeometry::straight();
     let sim = Simulation::new(&cat, params).unwrap();
@@ -73,7 +76,7 @@ fn droppers_slack_at_rest_fast_equals_reference() {
     let run = [PantographRun {
         model: &panto,
         start: 60.0,
-        speed_kmh: 100.0,
+        speed: SpeedProfile::constant(100.0),
     }];
     let geo = LineGeometry::straight();
     let sim = Simulation::new(&cat, params).unwrap();
@@ -96,7 +99,7 @@ fn flexible_pantograph_with_stagger_fast_equals_reference() {
     let run = [PantographRun {
         model: &panto,
         start: 15.0,
-        speed_kmh: 10.0,
+        speed: SpeedProfile::constant(10.0),
     }];
     let lateral = |x: f64| 0.3 * (std::f64::consts::PI * x / 55.0).cos();
     let wear = |x: f64| 0.0002 * (1.0 + (x / 7.0).sin());
@@ -130,7 +133,7 @@ fn pantograph_at_rest_stays_in_static_equilibrium() {
     let run = [PantographRun {
         model: &panto,
         start: 50.0,
-        speed_kmh: 0.0,
+        speed: SpeedProfile::constant(0.0),
     }];
     let out = sim.run(&run, &LineGeometry::straight(), 0.5).unwrap();
     let f = &out.contacts[0].force;
@@ -160,14 +163,14 @@ fn bad_runs_are_clear_errors() {
     let fast = [PantographRun {
         model: &panto,
         start: 10.0,
-        speed_kmh: 500.0,
+        speed: SpeedProfile::constant(500.0),
     }];
     let e = sim.run(&fast, &geo, 0.1).unwrap_err();
     assert!(e.to_string().contains("wave speed"), "{e}");
     let off = [PantographRun {
         model: &panto,
         start: 100.0,
-        speed_kmh: 200.0,
+        speed: SpeedProfile::constant(200.0),
     }];
     assert!(matches!(
         sim.run(&off, &geo, 1.0),
@@ -176,7 +179,7 @@ fn bad_runs_are_clear_errors() {
     let ok = [PantographRun {
         model: &panto,
         start: 10.0,
-        speed_kmh: 200.0,
+        speed: SpeedProfile::constant(200.0),
     }];
     assert!(sim.run(&ok, &geo, -1.0).is_err());
     let bad = IntegrationParameters {
@@ -206,7 +209,7 @@ fn bad_runs_are_clear_errors() {
     let run = [PantographRun {
         model: &flex,
         start: 10.0,
-        speed_kmh: 200.0,
+        speed: SpeedProfile::constant(200.0),
     }];
     assert!(sim
         .run(&run, &geo, 0.1)
@@ -226,7 +229,7 @@ fn batched_runs_equal_single_runs() {
             pantographs: vec![PantographRun {
                 model: &panto,
                 start: 10.0 + k as f64,
-                speed_kmh: 150.0 + 10.0 * k as f64,
+                speed: SpeedProfile::constant(150.0 + 10.0 * k as f64),
             }],
             geometry: LineGeometry {
                 lateral: &lateral,
@@ -244,4 +247,86 @@ fn batched_runs_equal_single_runs() {
         assert_eq!(single.contacts[0].force, b.contacts[0].force);
         assert_eq!(single.observed[1].uplift, b.observed[1].uplift);
     }
+}
+
+#[test]
+fn variable_speed_fast_equals_reference() {
+    // Accelerating against time, and braking then accelerating against position: the fast
+    // path follows the same trajectory and the same speed-dependent static uplift as the
+    // full system.
+    let cat = small_catenary(2);
+    let panto = LumpedPantograph::new(&LumpedConfig::default()).unwrap();
+    let params = IntegrationParameters::default();
+    let sim = Simulation::new(&cat, params).unwrap();
+    let geo = LineGeometry::straight();
+    for speed in [
+        SpeedProfile::over_time(vec![[0.1, 80.0], [0.5, 160.0]]),
+        SpeedProfile::over_position(vec![[25.0, 150.0], [35.0, 90.0], [45.0, 130.0]]),
+    ] {
+        let run = [PantographRun {
+            model: &panto,
+            start: 20.0,
+            speed: speed.clone(),
+        }];
+        let fast = sim.run(&run, &geo, 0.6).unwrap();
+        let reference = reference_contact_forces(&cat, &params, &run, &geo, 0.6).unwrap();
+        let peak = reference[0].iter().copied().fold(0.0, f64::max);
+        let d = max_diff(&fast.contacts[0].force, &reference[0]);
+        // Braking makes the contact force peak at 233 N and the difference 3.1e-8 of it:
+        // rounding amplified by the contact stiffness, as in the runs above; a step that
+        // took the uplift or the position of another time would differ by newtons.
+        assert!(d < 1e-7 * peak, "{speed:?}: max difference {d} N of {peak} N");
+        // The recorded positions are the trajectory's.
+        let traj = speed.trajectory(20.0).unwrap();
+        for (i, x) in fast.contacts[0].x.iter().enumerate() {
+            let t = (i + 1) as f64 * params.dt;
+            assert!((x - traj.position(t)).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn static_uplift_follows_the_speed() {
+    // A pantograph that accelerates from 60 to 250 km/h in its first 20 m and one that
+    // runs at 250 km/h throughout carry the same mean force over the last span: the
+    // uplift of the moment (EN 50318's mean force is the static uplift), not the start's.
+    let cat = small_catenary(4);
+    let panto = LumpedPantograph::new(&LumpedConfig::default()).unwrap();
+    let sim = Simulation::new(&cat, IntegrationParameters::default()).unwrap();
+    let geo = LineGeometry::straight();
+    let mean_over_last_span = |speed: SpeedProfile| {
+        let traj = speed.trajectory(5.0).unwrap();
+        let run = [PantographRun {
+            model: &panto,
+            start: 5.0,
+            speed,
+        }];
+        let out = sim.run(&run, &geo, traj.time_at(215.0)).unwrap();
+        let c = &out.contacts[0];
+        let f: Vec<f64> = c
+            .x
+            .iter()
+            .zip(&c.force)
+            .filter(|(x, _)| **x >= 160.0 && **x < 215.0)
+            .map(|(_, f)| *f)
+            .collect();
+        f.iter().sum::<f64>() / f.len() as f64
+    };
+    let varying = mean_over_last_span(SpeedProfile::over_position(vec![
+        [5.0, 60.0],
+        [25.0, 250.0],
+    ]));
+    let constant = mean_over_last_span(SpeedProfile::constant(250.0));
+    let (f60, f250) = (
+        panto.static_force(60.0).unwrap()[0],
+        panto.static_force(250.0).unwrap()[0],
+    );
+    assert!(f250 - f60 > 30.0, "{f60} {f250}");
+    // Measured: 126.1 N against 131.9 N, a tenth of the 57 N between the two uplifts (the
+    // start's transient is not quite gone one span later); the start's uplift would leave
+    // the accelerated run near 73 N.
+    assert!(
+        (varying - constant).abs() < 0.2 * (f250 - f60),
+        "{varying} vs {constant} (uplift {f60} → {f250} N)"
+    );
 }

@@ -1,8 +1,8 @@
 //! A constant force moving on a taut string: the solver against the modal closed form.
 
 use panhead_interaction_solver::{
-    IntegrationParameters, LineGeometry, PantographRun, Simulation, SolverError, Structure,
-    TensionOnly,
+    IntegrationParameters, LineGeometry, PantographRun, Simulation, SolverError, SpeedProfile,
+    Structure, TensionOnly,
 };
 use panhead_ocl_model::banded::SymBanded;
 use panhead_ocl_model::beam;
@@ -136,7 +136,7 @@ fn moving_force_on_a_taut_string() {
     let run = [PantographRun {
         model: &panto,
         start: x0,
-        speed_kmh: v_kmh,
+        speed: SpeedProfile::constant(v_kmh),
     }];
     let out = sim.run(&run, &LineGeometry::straight(), duration).unwrap();
     let p = 9.7e-4 * v_kmh * v_kmh + 70.0;

@@ -3,7 +3,9 @@
 
 mod common;
 
-use panhead_interaction_solver::{IntegrationParameters, LineGeometry, PantographRun, Simulation};
+use panhead_interaction_solver::{
+    IntegrationParameters, LineGeometry, PantographRun, Simulation, SpeedProfile,
+};
 use panhead_ocl_model::{Catenary, CatenaryConfig};
 use panhead_pantograph::{LumpedConfig, LumpedPantograph};
 
@@ -18,7 +20,7 @@ fn rows_at_rest_are_left_out_without_changing_the_run() {
     let run = [PantographRun {
         model: &panto,
         start: 20.0,
-        speed_kmh: 100.0,
+        speed: SpeedProfile::constant(100.0),
     }];
     let geo = LineGeometry::straight();
     let duration = 0.4;
@@ -98,7 +100,7 @@ fn droppers_slack_at_rest_far_ahead_stay_out_of_the_passes() {
     let run = [PantographRun {
         model: &panto,
         start: 20.0,
-        speed_kmh: 100.0,
+        speed: SpeedProfile::constant(100.0),
     }];
     let out = Simulation::new(&cat, IntegrationParameters::default())
         .unwrap()

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use panhead_interaction_solver::en50318::{self, Case};
 use panhead_interaction_solver::{
-    IntegrationParameters, LineGeometry, PantographRun, RunSpec, Simulation, LANES,
+    IntegrationParameters, LineGeometry, PantographRun, RunSpec, Simulation, SpeedProfile, LANES,
 };
 use panhead_ocl_model::{Catenary, CatenaryConfig};
 use panhead_pantograph::{FlexibleConfig, FlexiblePantograph};
@@ -101,7 +101,7 @@ pub fn run_bench(json: bool, out: &mut Out) -> Result<bool, CliError> {
         pantographs: vec![PantographRun {
             model: &panto,
             start,
-            speed_kmh: speed,
+            speed: SpeedProfile::constant(speed),
         }],
         geometry: LineGeometry {
             lateral: &lateral,
