@@ -30,11 +30,13 @@
 #![warn(missing_docs)]
 
 pub mod dataset;
+pub mod diagnosis;
 mod error;
 pub mod line;
 pub mod output;
 mod pool;
 pub mod process;
+pub mod recording;
 pub mod runner;
 pub mod scenario;
 pub mod simulation;
@@ -45,14 +47,18 @@ pub use dataset::{
     bench, generate, info, merge, write_atomic, DatasetSpec, DetectionStats, GenerateOptions,
     Manifest, RunRecord, Shard, SpeedBench,
 };
+pub use diagnosis::{recording_sections, RecordingSection, SectionLayout};
 pub use error::DatasetError;
 pub use line::{Line, LineConfig};
-pub use process::{Processing, Processor, RunWindows, StripTrace, STRIPS};
+pub use process::{Processing, Processor, RunWindows, StripInput, StripTrace, STRIPS};
+pub use recording::{Recording, RecordingColumns, RecordingMeta};
 pub use runner::{run_cases, RunCase};
-pub use scenario::{simulation_seed, Conditions, Scenario, SimulationDraw, StaggerDraw};
+pub use scenario::{
+    simulation_seed, Conditions, Scenario, SimulationDraw, SpeedVariation, StaggerDraw,
+};
 pub use simulation::{
-    simulate, table3_names, table4_feature_names, ArmTruth, Detection, RunConfig, SimulationResult,
-    StudySetup,
+    detect_arms, simulate, table3_names, table3_of, table4_feature_names, table4_rows, ArmTruth,
+    Detection, RunConfig, SimulationResult, StudySetup,
 };
 pub use trends::{
     measure, speed_sweep, validate_stagger, StaggerReport, StaggerValidation, TraceMeasures,

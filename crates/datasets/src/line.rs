@@ -2,6 +2,7 @@
 //! over 14 spans (770 m, 13 steady arms), the pantograph running from just past the first
 //! support to just before the last, and the section the windows and features cover.
 
+use panhead_interaction_solver::Trajectory;
 use panhead_ocl_model::{Catenary, CatenaryConfig, InstallationSample};
 use serde::{Deserialize, Serialize};
 
@@ -103,8 +104,19 @@ impl Line {
     /// support, less the half strip spacing `lead` (m) so the leading strip stays on the
     /// line (s).
     pub fn duration(&self, speed_kmh: f64, lead: f64) -> f64 {
-        let end = self.supports[self.supports.len() - 1] - self.margin - lead;
-        (end - self.run_start()) / (speed_kmh / 3.6)
+        (self.run_end(lead) - self.run_start()) / (speed_kmh / 3.6)
+    }
+
+    /// Where a run's reference ends (m): `margin` before the last support, less the half
+    /// strip spacing `lead` (m).
+    pub fn run_end(&self, lead: f64) -> f64 {
+        self.supports[self.supports.len() - 1] - self.margin - lead
+    }
+
+    /// How long a run that follows `trajectory` (from [`Self::run_start`]) takes to its
+    /// end (s).
+    pub fn duration_of(&self, trajectory: &Trajectory, lead: f64) -> f64 {
+        trajectory.time_at(self.run_end(lead))
     }
 
     /// The evaluated section (m): from half a span past the first support to half a span

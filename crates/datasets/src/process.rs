@@ -8,6 +8,7 @@ use panhead_wavelet::{MorletCwt, MovingWindow, Padding, ScaleBand};
 use serde::{Deserialize, Serialize};
 
 use crate::error::DatasetError;
+use crate::recording::Recording;
 
 /// The signal processing of the paper: SAWP over 5–50 Hz, 5 m windows at 75 % overlap.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -52,6 +53,19 @@ impl RunWindows {
     pub fn strip(&self, name: &str) -> Option<&StripTrace> {
         self.strips.iter().find(|s| s.windows.name == name)
     }
+}
+
+/// One strip's input to [`Processor::process_strips`].
+#[derive(Debug, Clone, Copy)]
+pub struct StripInput<'a> {
+    /// The strip's name (`leading`, `trailing`).
+    pub name: &'a str,
+    /// Its position at each sample (m), increasing.
+    pub x: &'a [f64],
+    /// Acceleration of its right (`+y`) sensor (m/s²).
+    pub right: &'a [f64],
+    /// Acceleration of its left (`−y`) sensor (m/s²).
+    pub left: &'a [f64],
 }
 
 /// Processes runs; keeps the wavelet plan between runs of the same length (FFT plans and
@@ -116,24 +130,72 @@ impl Processor {
         section: (f64, f64),
     ) -> Result<RunWindows, DatasetError> {
         let mut strips = Vec::with_capacity(STRIPS.len());
-        let (mut centre, mut start) = (Vec::new(), Vec::new());
         for name in STRIPS {
             let right = sensor(out, pantograph, &format!("{name}_right"))?;
             let left = sensor(out, pantograph, &format!("{name}_left"))?;
-            let sawp_right = self.sawp(&right.acceleration, out.dt)?;
-            let sawp_left = self.sawp(&left.acceleration, out.dt)?;
+            strips.push(StripInput {
+                name,
+                x: &right.x,
+                right: &right.acceleration,
+                left: &left.acceleration,
+            });
+        }
+        self.process_strips(out.dt, &strips, section)
+    }
+
+    /// The same for a recording: each strip's positions are the pantograph centre's
+    /// shifted by half the strip spacing `strip_spacing` (m), the leading strip ahead.
+    pub fn process_recording(
+        &mut self,
+        rec: &Recording,
+        strip_spacing: f64,
+        section: (f64, f64),
+    ) -> Result<RunWindows, DatasetError> {
+        let half = strip_spacing / 2.0;
+        let lead: Vec<f64> = rec.x_m.iter().map(|x| x + half).collect();
+        let trail: Vec<f64> = rec.x_m.iter().map(|x| x - half).collect();
+        let strips = [
+            StripInput {
+                name: STRIPS[0],
+                x: &lead,
+                right: &rec.acc[0],
+                left: &rec.acc[1],
+            },
+            StripInput {
+                name: STRIPS[1],
+                x: &trail,
+                right: &rec.acc[2],
+                left: &rec.acc[3],
+            },
+        ];
+        self.process_strips(rec.dt, &strips, section)
+    }
+
+    /// SAWP in time at sampling interval `dt` (s), then windows over `section` (m) in
+    /// each strip's own positions, on one grid for all strips, and `Rt_stag`.
+    pub fn process_strips(
+        &mut self,
+        dt: f64,
+        strips: &[StripInput<'_>],
+        section: (f64, f64),
+    ) -> Result<RunWindows, DatasetError> {
+        let mut traces = Vec::with_capacity(strips.len());
+        let (mut centre, mut start) = (Vec::new(), Vec::new());
+        for strip in strips {
+            let sawp_right = self.sawp(strip.right, dt)?;
+            let sawp_left = self.sawp(strip.left, dt)?;
             let window = self.processing.window;
-            let wr = window.apply(&right.x, &sawp_right, section.0, section.1)?;
-            let wl = window.apply(&left.x, &sawp_left, section.0, section.1)?;
+            let wr = window.apply(strip.x, &sawp_right, section.0, section.1)?;
+            let wl = window.apply(strip.x, &sawp_left, section.0, section.1)?;
             let windows = StripSignals {
-                name: name.into(),
+                name: strip.name.into(),
                 sawp_right: wr.mean,
                 sawp_left: wl.mean,
             };
             let rt = windows.rt_stag()?;
             centre = wr.centre;
             start = wr.start;
-            strips.push(StripTrace {
+            traces.push(StripTrace {
                 sawp_right,
                 sawp_left,
                 windows,
@@ -143,7 +205,7 @@ impl Processor {
         Ok(RunWindows {
             centre,
             start,
-            strips,
+            strips: traces,
         })
     }
 }

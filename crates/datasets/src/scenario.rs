@@ -10,6 +10,7 @@
 //! alone ([`simulation_seed`]), and each quantity draws from its own ChaCha8 stream of it,
 //! so any subset of a dataset regenerates bit for bit.
 
+use panhead_interaction_solver::SpeedProfile;
 use panhead_ocl_model::{InstallationConfig, InstallationSample, LineCounts, SteadyArmOffset};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -42,6 +43,93 @@ pub enum StaggerDraw {
     },
 }
 
+/// How the speed varies along each run of a scenario, around the run's drawn speed `V`
+/// (the paper's runs are at constant speed: `none`). Profiles are against the
+/// pantograph's position from the line's first support, so a run's features see the same
+/// speed at the same place whatever its duration.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
+#[non_exhaustive]
+pub enum SpeedVariation {
+    /// Constant speed `V`.
+    #[default]
+    None,
+    /// A linear change with distance from `V·(1 − change/2)` at the first support to
+    /// `V·(1 + change/2)` at the last: accelerating for `change > 0`, braking below.
+    Ramp {
+        /// Relative change over the line, in (−2, 2); 0.2 is ±10 % about `V`.
+        change: f64,
+    },
+    /// `V·(1 + amplitude·sin(2π·x/wavelength))`, as a profile linear between 16 knots a
+    /// wavelength.
+    Sine {
+        /// Relative amplitude, in [0, 1).
+        amplitude: f64,
+        /// Wavelength along the line (m), > 0.
+        wavelength_m: f64,
+    },
+}
+
+impl SpeedVariation {
+    /// Checks the shape.
+    pub fn validate(&self) -> Result<(), DatasetError> {
+        match *self {
+            Self::None => Ok(()),
+            Self::Ramp { change } => check(
+                "speed_variation.change",
+                change,
+                change.abs() < 2.0,
+                "finite and in (−2, 2)",
+            ),
+            Self::Sine {
+                amplitude,
+                wavelength_m,
+            } => {
+                check(
+                    "speed_variation.amplitude",
+                    amplitude,
+                    (0.0..1.0).contains(&amplitude),
+                    "finite and in [0, 1)",
+                )?;
+                check(
+                    "speed_variation.wavelength_m",
+                    wavelength_m,
+                    wavelength_m > 0.0,
+                    "finite and > 0 m",
+                )
+            }
+        }
+    }
+
+    /// The speed profile of a run at speed `v_kmh` on a line `length` (m) long, `None`
+    /// for a constant speed.
+    pub fn profile(&self, v_kmh: f64, length: f64) -> Option<SpeedProfile> {
+        match *self {
+            Self::None => None,
+            Self::Ramp { change } => Some(SpeedProfile::over_position(vec![
+                [0.0, v_kmh * (1.0 - change / 2.0)],
+                [length, v_kmh * (1.0 + change / 2.0)],
+            ])),
+            Self::Sine {
+                amplitude,
+                wavelength_m,
+            } => {
+                let step = wavelength_m / 16.0;
+                let knots = (length / step).ceil() as usize;
+                Some(SpeedProfile::over_position(
+                    (0..=knots)
+                        .map(|k| {
+                            let x = k as f64 * step;
+                            let phase = std::f64::consts::TAU * x / wavelength_m;
+                            [x, v_kmh * (1.0 + amplitude * phase.sin())]
+                        })
+                        .collect(),
+                ))
+            }
+        }
+    }
+}
+
 impl Default for StaggerDraw {
     fn default() -> Self {
         Self::Limited {
@@ -60,6 +148,8 @@ pub struct Scenario {
     pub name: String,
     /// σ of each simulation's speed around the nominal speed (km/h), ≥ 0; paper 2.5.
     pub speed_std_kmh: f64,
+    /// How the speed varies along each run (the paper: not at all).
+    pub speed_variation: SpeedVariation,
     /// The stagger draw.
     pub stagger: StaggerDraw,
     /// Installation randomness (paper §4.2).
@@ -83,6 +173,7 @@ impl Default for Scenario {
         Self {
             name: "sc1".into(),
             speed_std_kmh: 2.5,
+            speed_variation: SpeedVariation::None,
             stagger: StaggerDraw::default(),
             installation: InstallationConfig::default(),
             disturbed_arms: 0,
@@ -142,6 +233,7 @@ impl Scenario {
         }
         let v = self.speed_std_kmh;
         check("speed_std_kmh", v, v >= 0.0, "finite and ≥ 0 km/h")?;
+        self.speed_variation.validate()?;
         match &self.stagger {
             StaggerDraw::Limited {
                 centre_max,
@@ -222,8 +314,11 @@ pub struct Conditions {
     pub index: u64,
     /// Its seed ([`simulation_seed`]).
     pub seed: u64,
-    /// Speed (km/h).
+    /// Speed (km/h): the run's constant speed, or the centre of its profile.
     pub speed_kmh: f64,
+    /// The speed along the run when it varies (absent at constant speed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_profile: Option<SpeedProfile>,
     /// Nominal stagger amplitude (m).
     pub st_amp: f64,
     /// Nominal stagger centre (m).
@@ -308,6 +403,7 @@ impl Scenario {
                 index,
                 seed,
                 speed_kmh: speed,
+                speed_profile: self.speed_variation.profile(speed, counts.length),
                 st_amp,
                 st_ct,
                 disturbed,

@@ -4,7 +4,7 @@
 
 use panhead_features::{
     detect_steady_arms, table3, table4, table4_deviation, table4_deviation_names, table4_names,
-    DetectionConfig, Extremum, Table3Config,
+    DetectionConfig, Extremum, SteadyArm, Table3Config,
 };
 use panhead_interaction_solver::{
     IntegrationParameters, LineGeometry, PantographRun, RunOutput, Simulation, SpeedProfile,
@@ -158,6 +158,54 @@ pub fn table4_feature_names() -> Vec<String> {
     names
 }
 
+/// Table 3's 36 features of a run's or a recording's processed windows.
+pub fn table3_of(windows: &RunWindows, setup: &StudySetup) -> Result<Vec<f64>, DatasetError> {
+    let strips: Vec<_> = windows.strips.iter().map(|s| s.windows.clone()).collect();
+    let (_, features) = table3(
+        &strips,
+        &Table3Config {
+            extremum_prominence: setup.extremum_prominence,
+            spacing: setup.processing.window.hop(),
+        },
+    )?;
+    Ok(features)
+}
+
+/// The steady arms found on the leading strip's `Rt_stag` (paper §5.1.3).
+pub fn detect_arms(
+    windows: &RunWindows,
+    setup: &StudySetup,
+) -> Result<Vec<SteadyArm>, DatasetError> {
+    Ok(detect_steady_arms(
+        &windows.strips[0].rt,
+        windows.centre[0],
+        &setup.detection(),
+    )?)
+}
+
+/// Table 4's rows ([`table4_feature_names`]) at the arms `hits`, for a stagger of
+/// amplitude `st_amp` and centre `st_ct` (m) and each arm's nominal lateral position
+/// `nominal` (m).
+pub fn table4_rows(
+    windows: &RunWindows,
+    hits: &[SteadyArm],
+    st_amp: f64,
+    st_ct: f64,
+    nominal: &[f64],
+) -> Result<Vec<Vec<f64>>, DatasetError> {
+    let strips = [&windows.strips[0].windows, &windows.strips[1].windows];
+    let mut rows = table4(strips, hits, st_amp, st_ct)?;
+    // The deviation from nominal that each strip's Rt_stag indicates.
+    let rt: [Vec<f64>; 2] = [0, 1].map(|s| rows.iter().map(|r| r[s]).collect());
+    for (row, extra) in rows
+        .iter_mut()
+        .zip(table4_deviation([&rt[0], &rt[1]], nominal))
+    {
+        row.extend(extra);
+    }
+    Ok(rows)
+}
+
 /// Runs and processes one simulation of `draw` on `setup`'s line; `keep_run` keeps the
 /// raw traces in the result.
 pub fn simulate(
@@ -184,29 +232,27 @@ pub fn simulate(
     let sim = Simulation::new(line.catenary(), setup.integration)?;
     let lateral = |x: f64| stagger.lateral_at(x);
     let wear = |x: f64| draw.installation.wear.depth_at(x);
+    let speed = c
+        .speed_profile
+        .clone()
+        .unwrap_or_else(|| SpeedProfile::constant(c.speed_kmh));
+    let duration = line.duration_of(&speed.trajectory(line.run_start())?, lead);
     let out = sim.run(
         &[PantographRun {
             model: &panto,
             start: line.run_start(),
-            speed: SpeedProfile::constant(c.speed_kmh),
+            speed,
         }],
         &LineGeometry {
             lateral: &lateral,
             wear: &wear,
         },
-        line.duration(c.speed_kmh, lead),
+        duration,
     )?;
     let solver_seconds = t0.elapsed().as_secs_f64();
     let t0 = std::time::Instant::now();
     let windows = Processor::new(setup.processing)?.process(&out, 0, line.section())?;
-    let strips: Vec<_> = windows.strips.iter().map(|s| s.windows.clone()).collect();
-    let (_, features) = table3(
-        &strips,
-        &Table3Config {
-            extremum_prominence: setup.extremum_prominence,
-            spacing: setup.processing.window.hop(),
-        },
-    )?;
+    let features = table3_of(&windows, setup)?;
     let (from, to) = (windows.centre[0], windows.centre[windows.centre.len() - 1]);
     let supports: Vec<usize> = (1..line.supports().len() - 1)
         .filter(|&i| line.supports()[i] > from && line.supports()[i] < to)
@@ -219,7 +265,7 @@ pub fn simulate(
             faulty: stagger.is_faulty(i, faulty_threshold),
         })
         .collect();
-    let found = detect_steady_arms(&windows.strips[0].rt, windows.centre[0], &setup.detection())?;
+    let found = detect_arms(&windows, setup)?;
     // Each detection takes the nearest unmatched arm within a quarter span.
     let quarter = line.span() / 4.0;
     let mut taken = vec![false; arms.len()];
@@ -247,20 +293,12 @@ pub fn simulate(
         });
     }
     let hits: Vec<_> = matched.iter().map(|(_, d)| *d).collect();
-    let mut rows = table4([&strips[0], &strips[1]], &hits, c.st_amp, c.st_ct)?;
-    // The nominal-geometry extension: each arm's nominal lateral position and the
-    // deviation from it that each strip's Rt_stag indicates.
+    // The nominal-geometry extension takes each arm's nominal lateral position.
     let nominal: Vec<f64> = matched
         .iter()
         .map(|(i, _)| stagger.nominal()[supports[*i]])
         .collect();
-    let rt: [Vec<f64>; 2] = [0, 1].map(|s| rows.iter().map(|r| r[s]).collect());
-    for (row, extra) in rows
-        .iter_mut()
-        .zip(table4_deviation([&rt[0], &rt[1]], &nominal))
-    {
-        row.extend(extra);
-    }
+    let rows = table4_rows(&windows, &hits, c.st_amp, c.st_ct, &nominal)?;
     let table4 = matched
         .iter()
         .zip(rows)
@@ -287,6 +325,9 @@ pub fn simulate(
 pub struct RunConfig {
     /// Speed (km/h), > 0; paper's Figs. 5–8: 300.
     pub speed_kmh: f64,
+    /// A speed that varies along the run instead (knots against time since the start or
+    /// against the pantograph's position on the line); `speed_kmh` then only names the run.
+    pub speed_profile: Option<SpeedProfile>,
     /// Stagger amplitude `St_amp` (m), ≥ 0.
     pub st_amp: f64,
     /// Stagger centre `St_ct` (m).
@@ -307,6 +348,7 @@ impl Default for RunConfig {
     fn default() -> Self {
         Self {
             speed_kmh: 300.0,
+            speed_profile: None,
             st_amp: 0.2,
             st_ct: 0.0,
             seed: 1,
@@ -340,6 +382,9 @@ impl RunConfig {
             "finite and ≥ 0 m",
         )?;
         check("st_ct", self.st_ct, true, "finite")?;
+        if let Some(p) = &self.speed_profile {
+            p.validate("speed_profile")?;
+        }
         check(
             "faulty_threshold",
             self.faulty_threshold,
@@ -358,6 +403,7 @@ impl RunConfig {
                 index: 0,
                 seed: self.seed,
                 speed_kmh: self.speed_kmh,
+                speed_profile: self.speed_profile.clone(),
                 st_amp: self.st_amp,
                 st_ct: self.st_ct,
                 disturbed: self.disturbed.clone(),

@@ -275,7 +275,10 @@ fn variable_speed_fast_equals_reference() {
         // Braking makes the contact force peak at 233 N and the difference 3.1e-8 of it:
         // rounding amplified by the contact stiffness, as in the runs above; a step that
         // took the uplift or the position of another time would differ by newtons.
-        assert!(d < 1e-7 * peak, "{speed:?}: max difference {d} N of {peak} N");
+        assert!(
+            d < 1e-7 * peak,
+            "{speed:?}: max difference {d} N of {peak} N"
+        );
         // The recorded positions are the trajectory's.
         let traj = speed.trajectory(20.0).unwrap();
         for (i, x) in fast.contacts[0].x.iter().enumerate() {
@@ -303,13 +306,12 @@ fn static_uplift_follows_the_speed() {
         }];
         let out = sim.run(&run, &geo, traj.time_at(215.0)).unwrap();
         let c = &out.contacts[0];
-        let f: Vec<f64> = c
-            .x
-            .iter()
-            .zip(&c.force)
-            .filter(|(x, _)| **x >= 160.0 && **x < 215.0)
-            .map(|(_, f)| *f)
-            .collect();
+        let f: Vec<f64> =
+            c.x.iter()
+                .zip(&c.force)
+                .filter(|(x, _)| **x >= 160.0 && **x < 215.0)
+                .map(|(_, f)| *f)
+                .collect();
         f.iter().sum::<f64>() / f.len() as f64
     };
     let varying = mean_over_last_span(SpeedProfile::over_position(vec![

@@ -10,6 +10,7 @@ use clap::{Parser, Subcommand};
 mod data;
 mod dynamic;
 mod error;
+mod infer;
 mod ml;
 mod output;
 mod pantograph;
@@ -85,6 +86,11 @@ enum Command {
     /// `results.json` (`{profile, st_amp, st_ct, sa, timings_s}`; see docs/reproduce.md).
     /// Progress on stderr; a rerun reuses finished datasets and models.
     Reproduce(reproduce::ReproduceArgs),
+    /// A recording diagnosed with the models of `panhead reproduce`: per section the
+    /// estimated stagger amplitude and centre with the models' CV uncertainty, per
+    /// detected steady arm the probability that it is faulty and the F1/F2 decisions
+    /// (see docs/recordings.md).
+    Infer(infer::InferArgs),
     /// The flexible-strip pantograph: strip mass, inertia and natural frequencies.
     Pantograph {
         /// Pantograph configuration (TOML); defaults to the paper's model.
@@ -148,6 +154,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => data::run_simulate(args, &mut out),
         Command::Dataset { what } => data::run_dataset(what, &mut out),
         Command::Reproduce(args) => reproduce::run(args, &mut out),
+        Command::Infer(args) => infer::run(args, &mut out),
         Command::Pantograph { config, json } => pantograph::run(config.as_deref(), json, &mut out),
         Command::Sawp {
             input,

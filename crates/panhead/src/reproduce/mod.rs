@@ -12,7 +12,7 @@
 
 mod figures;
 mod plot;
-mod profile;
+pub mod profile;
 mod report;
 
 use std::io::IsTerminal;

@@ -1,0 +1,159 @@
+//! A recording cut into sections like the simulations' evaluated section, each with the
+//! features the models were trained on: Table 3 per section, the steady arms detected on
+//! its leading strip's `Rt_stag`, and their Table 4 rows once the stagger is estimated.
+
+use panhead_features::{Extremum, SteadyArm};
+
+use crate::error::DatasetError;
+use crate::line::LineConfig;
+use crate::process::{Processor, RunWindows};
+use crate::recording::Recording;
+use crate::simulation::{detect_arms, table3_of, table4_rows, StudySetup};
+
+/// Where a recording's sections lie, from the simulations' line: as long as their
+/// evaluated section, starting as far into the recording as theirs starts into a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SectionLayout {
+    /// Section length (m): the line's spans less one (paper: 13 × 55 m = 715 m).
+    pub length_m: f64,
+    /// Distance from the recording's first position to its first section (m): half a
+    /// span less the run's start margin, so the start's transient stays outside.
+    pub settle_m: f64,
+    /// The span (m): with surveyed supports a section starts half a span past one.
+    pub span_m: f64,
+}
+
+impl SectionLayout {
+    /// The layout of `line`'s evaluated section.
+    pub fn of(line: &LineConfig) -> Self {
+        let g = &line.catenary.geometry;
+        let span = g.span_length;
+        Self {
+            length_m: (g.spans as f64 - 1.0) * span,
+            settle_m: span / 2.0 - line.margin,
+            span_m: span,
+        }
+    }
+
+    /// The sections `(from, to)` (m) of a pantograph whose centre runs from `first` to
+    /// `last` (m) with strips `spacing` (m) apart; aligned half a span past a support when
+    /// `supports` (m) are known.
+    pub fn sections(
+        &self,
+        first: f64,
+        last: f64,
+        spacing: f64,
+        supports: &[f64],
+    ) -> Vec<(f64, f64)> {
+        let earliest = first + self.settle_m.max(spacing / 2.0);
+        let mut from = match supports
+            .iter()
+            .map(|s| s + self.span_m / 2.0)
+            .find(|&s| s >= earliest)
+        {
+            Some(s) => s,
+            None if supports.is_empty() => earliest,
+            None => return Vec::new(),
+        };
+        // Both strips' windows must reach the section's end.
+        let end = last - spacing / 2.0;
+        let mut out = Vec::new();
+        while from + self.length_m <= end + 1e-9 {
+            out.push((from, from + self.length_m));
+            from += self.length_m;
+        }
+        out
+    }
+}
+
+/// One section of a recording and its features.
+#[derive(Debug, Clone)]
+pub struct RecordingSection {
+    /// Start and end (m).
+    pub range: (f64, f64),
+    /// Mean speed over it (km/h).
+    pub mean_speed_kmh: f64,
+    /// The processed windows.
+    pub windows: RunWindows,
+    /// Table 3's 36 features.
+    pub table3: Vec<f64>,
+    /// The steady arms detected on the leading strip.
+    pub arms: Vec<SteadyArm>,
+}
+
+impl RecordingSection {
+    /// Table 4's rows of the detected arms for an estimated stagger (m). An arm's
+    /// nominal lateral position is `st_ct + st_amp` at a peak of `Rt_stag` (the wire
+    /// towards the right sensor) and `st_ct − st_amp` at a notch.
+    pub fn arm_rows(&self, st_amp: f64, st_ct: f64) -> Result<Vec<Vec<f64>>, DatasetError> {
+        let nominal: Vec<f64> = self
+            .arms
+            .iter()
+            .map(|a| match a.kind {
+                Extremum::Peak => st_ct + st_amp,
+                Extremum::Notch => st_ct - st_amp,
+            })
+            .collect();
+        table4_rows(&self.windows, &self.arms, st_amp, st_ct, &nominal)
+    }
+}
+
+/// Processes `rec` section by section as `setup`'s simulations are processed (the same
+/// SAWP band, windows, Table 3 settings and detection thresholds).
+pub fn recording_sections(
+    rec: &Recording,
+    setup: &StudySetup,
+    layout: &SectionLayout,
+) -> Result<Vec<RecordingSection>, DatasetError> {
+    setup.validate()?;
+    let spacing = setup.pantograph.strip_spacing;
+    let ranges = layout.sections(rec.x_m[0], rec.x_m[rec.len() - 1], spacing, &rec.supports_m);
+    if ranges.is_empty() {
+        return Err(DatasetError::InvalidParameter {
+            field: "recording length".into(),
+            value: rec.x_m[rec.len() - 1] - rec.x_m[0],
+            allowed: format!(
+                "at least one section: {} m plus {} m of lead-in and half the strip spacing \
+                 (the models' evaluated section)",
+                layout.length_m, layout.settle_m
+            ),
+        });
+    }
+    let mut processor = Processor::new(setup.processing)?;
+    ranges
+        .into_iter()
+        .map(|range| {
+            let windows = processor.process_recording(rec, spacing, range)?;
+            let table3 = table3_of(&windows, setup)?;
+            let arms = detect_arms(&windows, setup)?;
+            let mean_speed_kmh = rec.mean_speed_kmh(range.0, range.1).unwrap_or(f64::NAN);
+            Ok(RecordingSection {
+                range,
+                mean_speed_kmh,
+                windows,
+                table3,
+                arms,
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sections_follow_the_simulated_line() {
+        let layout = SectionLayout::of(&LineConfig::default());
+        assert_eq!(layout.length_m, 715.0);
+        assert_eq!(layout.settle_m, 22.5);
+        // A simulated run: centre from 5 m to 770 − 5 − 0.3 m.
+        let s = layout.sections(5.0, 764.7, 0.6, &[]);
+        assert_eq!(s, vec![(27.5, 742.5)]);
+        // Surveyed supports align the section half a span past one.
+        let supports: Vec<f64> = (0..30).map(|k| 3.0 + 55.0 * k as f64).collect();
+        let s = layout.sections(5.0, 1600.0, 0.6, &supports);
+        assert_eq!(s, vec![(30.5, 745.5), (745.5, 1460.5)]);
+        assert!(layout.sections(5.0, 500.0, 0.6, &[]).is_empty());
+    }
+}

@@ -1,0 +1,458 @@
+//! `panhead infer`: the models saved by `panhead reproduce` applied to a recording.
+//!
+//! The recording is cut into sections as long as the simulations' evaluated section and
+//! processed as they were (SAWP in time, windows in distance). Each section takes the
+//! models of the trained speed nearest its mean speed (no blending: a model's features,
+//! SAWP above all, are only valid at the speed it was trained at). `M_St_amp` and
+//! `M_St_ct` estimate the stagger, with their CV RMSE as uncertainty; the detected steady
+//! arms' Table 4 rows, built with those estimates, go to `M_SA`, whose probability is
+//! compared with the F1 and F2 thresholds of its Scenario 2 CV.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use panhead_datasets::diagnosis::{recording_sections, RecordingSection, SectionLayout};
+use panhead_datasets::table::{Column, Table};
+use panhead_datasets::{table3_names, table4_feature_names, Recording, RecordingColumns};
+use panhead_features::Extremum;
+use panhead_ml::{Features, TrainedModel};
+use serde::Serialize;
+
+use crate::error::{read_text, CliError};
+use crate::output::{write_file, Out};
+use crate::reproduce::profile::Profile;
+use crate::reproduce::{ClassifierOutcome, RegressionOutcome};
+
+/// Format tag of the JSON output.
+pub const FORMAT: &str = "panhead-infer/1";
+
+/// `panhead infer`.
+#[derive(Debug, Args)]
+pub struct InferArgs {
+    /// A folder made by `panhead reproduce` (its `profile.json` and `models/`).
+    #[arg(long)]
+    pub models: PathBuf,
+    /// The recording: CSV (header row), Parquet, or a 2-D `.npy` with a `FILE.json`
+    /// sidecar naming its columns. Columns `t_s`, `x_m` or `speed_kmh`,
+    /// `acc_leading_right`, `acc_leading_left`, `acc_trailing_right`,
+    /// `acc_trailing_left` (see docs/recordings.md).
+    #[arg(long)]
+    pub recording: PathBuf,
+    /// Support positions along the line (m), one per line, when the line's survey is
+    /// known: sections then start half a span past a support and each arm is named by
+    /// its nearest support. Replaces the sidecar's `supports_m`.
+    #[arg(long)]
+    pub supports: Option<PathBuf>,
+    /// A column's name in the file, as `KEY=NAME` (e.g. `t_s=time`); repeatable.
+    #[arg(long = "column", value_name = "KEY=NAME")]
+    pub columns: Vec<String>,
+    /// Print JSON: `{format, recording, samples, sampling_hz, models, sections: [{from_m,
+    /// to_m, mean_speed_kmh, model_speed_kmh, st_amp_m, st_amp_cv_rmse_m, st_amp_ci95_m,
+    /// st_ct_m, st_ct_cv_rmse_m, st_ct_ci95_m, arms}], arms: [{section, x_m, kind,
+    /// support_m, p_faulty, f1_threshold, f2_threshold, faulty_f1, faulty_f2}]}`.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write the result: JSON when FILE ends in `.json`, else CSV, the sections to
+    /// FILE and the arms beside it (`diag.csv` → `diag.arms.csv`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// One section's estimates.
+#[derive(Debug, Clone, Serialize)]
+pub struct SectionEstimate {
+    /// Start (m).
+    pub from_m: f64,
+    /// End (m).
+    pub to_m: f64,
+    /// Mean speed over it (km/h).
+    pub mean_speed_kmh: f64,
+    /// Speed of the models used (km/h).
+    pub model_speed_kmh: f64,
+    /// Estimated stagger amplitude (m).
+    pub st_amp_m: f64,
+    /// `M_St_amp`'s CV RMSE (m).
+    pub st_amp_cv_rmse_m: f64,
+    /// Estimate ± 1.96 RMSE (m).
+    pub st_amp_ci95_m: [f64; 2],
+    /// Estimated stagger centre (m).
+    pub st_ct_m: f64,
+    /// `M_St_ct`'s CV RMSE (m).
+    pub st_ct_cv_rmse_m: f64,
+    /// Estimate ± 1.96 RMSE (m).
+    pub st_ct_ci95_m: [f64; 2],
+    /// Steady arms detected in it.
+    pub arms: usize,
+}
+
+/// One detected steady arm's diagnosis.
+#[derive(Debug, Clone, Serialize)]
+pub struct ArmEstimate {
+    /// Index of its section.
+    pub section: usize,
+    /// Position (m).
+    pub x_m: f64,
+    /// A peak or a notch of `Rt_stag`.
+    pub kind: Extremum,
+    /// Nearest surveyed support (m), when the supports are known.
+    pub support_m: Option<f64>,
+    /// `M_SA`'s probability that the arm is faulty.
+    pub p_faulty: f64,
+    /// The F1-optimal threshold of the Scenario 2 CV.
+    pub f1_threshold: f64,
+    /// The F2-optimal threshold.
+    pub f2_threshold: f64,
+    /// `p_faulty ≥ f1_threshold`.
+    pub faulty_f1: bool,
+    /// `p_faulty ≥ f2_threshold`.
+    pub faulty_f2: bool,
+}
+
+/// The whole diagnosis.
+#[derive(Debug, Clone, Serialize)]
+pub struct Diagnosis {
+    /// [`FORMAT`].
+    pub format: &'static str,
+    /// The recording.
+    pub recording: PathBuf,
+    /// Its samples.
+    pub samples: usize,
+    /// Its sampling rate (Hz).
+    pub sampling_hz: f64,
+    /// The models' folder.
+    pub models: PathBuf,
+    /// Per section.
+    pub sections: Vec<SectionEstimate>,
+    /// Per detected steady arm.
+    pub arms: Vec<ArmEstimate>,
+}
+
+/// The models of one trained speed with what their CVs measured.
+struct SpeedModels {
+    st_amp: (TrainedModel, f64),
+    st_ct: (TrainedModel, f64),
+    sa: TrainedModel,
+    f1: f64,
+    f2: f64,
+}
+
+fn input(path: &Path, message: impl Into<String>) -> CliError {
+    CliError::Input {
+        path: path.to_path_buf(),
+        line: 0,
+        message: message.into(),
+    }
+}
+
+fn read_json<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Result<T, CliError> {
+    let text = read_text(path)?;
+    serde_json::from_str(&text).map_err(|e| input(path, format!("not {what}: {e}")))
+}
+
+fn load_speed(models: &Path, speed: f64) -> Result<SpeedModels, CliError> {
+    let key = format!("{speed}");
+    let model = |name: &str| -> Result<TrainedModel, CliError> {
+        let path = models.join(format!("{name}_{key}.model.json"));
+        if !path.exists() {
+            return Err(input(
+                &path,
+                format!("missing: the models at {key} km/h are not all there (rerun panhead reproduce)"),
+            ));
+        }
+        Ok(TrainedModel::load(&path)?)
+    };
+    let outcome = |name: &str| models.join(format!("{name}_{key}.outcome.json"));
+    let rmse = |name: &str| -> Result<f64, CliError> {
+        let o: RegressionOutcome = read_json(&outcome(name), "a reproduce regression outcome")?;
+        o.cv.regression
+            .map(|m| m.rmse)
+            .ok_or_else(|| input(&outcome(name), "its CV holds no regression metrics"))
+    };
+    let sa: ClassifierOutcome = read_json(&outcome("sa"), "a reproduce classifier outcome")?;
+    Ok(SpeedModels {
+        st_amp: (model("st_amp")?, rmse("st_amp")?),
+        st_ct: (model("st_ct")?, rmse("st_ct")?),
+        sa: model("sa")?,
+        f1: sa.f1.0,
+        f2: sa.f2.0,
+    })
+}
+
+/// Rows of named values as the model's features, in its order.
+fn features_for(
+    model: &TrainedModel,
+    names: &[String],
+    rows: &[Vec<f64>],
+    path: &Path,
+) -> Result<Features, CliError> {
+    let index: BTreeMap<&str, usize> = names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| (n.as_str(), i))
+        .collect();
+    let cols = model
+        .features
+        .iter()
+        .map(|f| {
+            index.get(f.as_str()).copied().ok_or_else(|| {
+                input(
+                    path,
+                    format!(
+                        "model {} needs feature {f:?}, which recordings do not give (they give {})",
+                        model.target,
+                        names.join(", ")
+                    ),
+                )
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let values = rows
+        .iter()
+        .flat_map(|r| cols.iter().map(move |&c| r[c]))
+        .collect();
+    Ok(Features::new(model.features.clone(), values)?)
+}
+
+fn predict_one(
+    model: &TrainedModel,
+    names: &[String],
+    row: &[f64],
+    path: &Path,
+) -> Result<f64, CliError> {
+    let x = features_for(model, names, &[row.to_vec()], path)?;
+    Ok(model.predict(&x)?[0])
+}
+
+/// The models folder: `DIR/models` of a reproduce folder.
+fn models_dir(dir: &Path) -> Result<(Profile, PathBuf), CliError> {
+    let profile_path = dir.join("profile.json");
+    if !profile_path.exists() {
+        return Err(input(
+            dir,
+            "no profile.json: --models must be a folder made by panhead reproduce",
+        ));
+    }
+    let profile: Profile = read_json(&profile_path, "a reproduce profile")?;
+    Ok((profile, dir.join("models")))
+}
+
+/// Diagnoses a recording with the models of a reproduce folder.
+pub fn diagnose(
+    models: &Path,
+    recording: &Path,
+    columns: &RecordingColumns,
+    supports: Option<Vec<f64>>,
+) -> Result<Diagnosis, CliError> {
+    let (profile, dir) = models_dir(models)?;
+    let setup = &profile.setup;
+    let rec = Recording::read(recording, columns, supports)?;
+    rec.check_rate(recording, setup.processing.band.fmax)?;
+    let sections = recording_sections(&rec, setup, &SectionLayout::of(&setup.line))?;
+    let mut loaded: BTreeMap<u64, SpeedModels> = BTreeMap::new();
+    let (t3, t4) = (table3_names(), table4_feature_names());
+    let mut out = Diagnosis {
+        format: FORMAT,
+        recording: recording.to_path_buf(),
+        samples: rec.len(),
+        sampling_hz: 1.0 / rec.dt,
+        models: models.to_path_buf(),
+        sections: Vec::new(),
+        arms: Vec::new(),
+    };
+    for (si, section) in sections.iter().enumerate() {
+        let speed = nearest(&profile.speeds_kmh, section.mean_speed_kmh)
+            .ok_or_else(|| input(models, "the profile names no speeds"))?;
+        let m = match loaded.entry(speed.to_bits()) {
+            std::collections::btree_map::Entry::Occupied(e) => e.into_mut(),
+            std::collections::btree_map::Entry::Vacant(e) => e.insert(load_speed(&dir, speed)?),
+        };
+        let amp = predict_one(&m.st_amp.0, &t3, &section.table3, recording)?;
+        let ct = predict_one(&m.st_ct.0, &t3, &section.table3, recording)?;
+        out.arms
+            .extend(arms(si, section, m, amp, ct, &t4, &rec.supports_m, recording)?);
+        let ci = |v: f64, r: f64| [v - 1.96 * r, v + 1.96 * r];
+        out.sections.push(SectionEstimate {
+            from_m: section.range.0,
+            to_m: section.range.1,
+            mean_speed_kmh: section.mean_speed_kmh,
+            model_speed_kmh: speed,
+            st_amp_m: amp,
+            st_amp_cv_rmse_m: m.st_amp.1,
+            st_amp_ci95_m: ci(amp, m.st_amp.1),
+            st_ct_m: ct,
+            st_ct_cv_rmse_m: m.st_ct.1,
+            st_ct_ci95_m: ci(ct, m.st_ct.1),
+            arms: section.arms.len(),
+        });
+    }
+    Ok(out)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn arms(
+    si: usize,
+    section: &RecordingSection,
+    m: &SpeedModels,
+    amp: f64,
+    ct: f64,
+    names: &[String],
+    supports: &[f64],
+    path: &Path,
+) -> Result<Vec<ArmEstimate>, CliError> {
+    let rows = section.arm_rows(amp, ct)?;
+    if rows.is_empty() {
+        return Ok(Vec::new());
+    }
+    let p = m.sa.predict(&features_for(&m.sa, names, &rows, path)?)?;
+    Ok(section
+        .arms
+        .iter()
+        .zip(p)
+        .map(|(a, p)| ArmEstimate {
+            section: si,
+            x_m: a.position,
+            kind: a.kind,
+            support_m: nearest(supports, a.position),
+            p_faulty: p,
+            f1_threshold: m.f1,
+            f2_threshold: m.f2,
+            faulty_f1: p >= m.f1,
+            faulty_f2: p >= m.f2,
+        })
+        .collect())
+}
+
+fn nearest(values: &[f64], x: f64) -> Option<f64> {
+    values
+        .iter()
+        .copied()
+        .min_by(|a, b| (a - x).abs().total_cmp(&(b - x).abs()))
+}
+
+fn tables(d: &Diagnosis) -> (Table, Table) {
+    let s = &d.sections;
+    let col = |f: &dyn Fn(&SectionEstimate) -> f64| Column::F64(s.iter().map(f).collect());
+    let mut sections = Table::new();
+    sections
+        .push("from_m", col(&|e| e.from_m))
+        .push("to_m", col(&|e| e.to_m))
+        .push("mean_speed_kmh", col(&|e| e.mean_speed_kmh))
+        .push("model_speed_kmh", col(&|e| e.model_speed_kmh))
+        .push("st_amp_m", col(&|e| e.st_amp_m))
+        .push("st_amp_cv_rmse_m", col(&|e| e.st_amp_cv_rmse_m))
+        .push("st_ct_m", col(&|e| e.st_ct_m))
+        .push("st_ct_cv_rmse_m", col(&|e| e.st_ct_cv_rmse_m))
+        .push("arms", Column::I64(s.iter().map(|e| e.arms as i64).collect()));
+    let a = &d.arms;
+    let acol = |f: &dyn Fn(&ArmEstimate) -> f64| Column::F64(a.iter().map(f).collect());
+    let mut arms = Table::new();
+    arms.push(
+        "section",
+        Column::I64(a.iter().map(|e| e.section as i64).collect()),
+    )
+    .push("x_m", acol(&|e| e.x_m))
+    .push(
+        "kind",
+        Column::Text(
+            a.iter()
+                .map(|e| match e.kind {
+                    Extremum::Peak => "peak".to_string(),
+                    Extremum::Notch => "notch".to_string(),
+                })
+                .collect(),
+        ),
+    )
+    .push("support_m", acol(&|e| e.support_m.unwrap_or(f64::NAN)))
+    .push("p_faulty", acol(&|e| e.p_faulty))
+    .push("faulty_f1", Column::I64(a.iter().map(|e| e.faulty_f1 as i64).collect()))
+    .push("faulty_f2", Column::I64(a.iter().map(|e| e.faulty_f2 as i64).collect()));
+    (sections, arms)
+}
+
+/// Where the arms' CSV goes beside the sections' `path`.
+pub fn arms_path(path: &Path) -> PathBuf {
+    let stem = path.file_stem().unwrap_or_default().to_string_lossy();
+    let ext = path
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    path.with_file_name(format!("{stem}.arms{ext}"))
+}
+
+/// Runs `panhead infer`.
+pub fn run(args: InferArgs, out: &mut Out) -> Result<bool, CliError> {
+    let mut columns = RecordingColumns::default();
+    for c in &args.columns {
+        let (key, name) = c
+            .split_once('=')
+            .ok_or_else(|| CliError::Usage(format!("--column {c:?}: must be KEY=NAME")))?;
+        columns.rename(key.trim(), name.trim())?;
+    }
+    if let Some(o) = &args.out {
+        if o == &args.recording {
+            return Err(CliError::Usage(
+                "--out must not be the recording itself".into(),
+            ));
+        }
+        crate::output::check_writable(o)?;
+    }
+    let supports = args
+        .supports
+        .as_deref()
+        .map(crate::signal_io::read_signal)
+        .transpose()?;
+    let d = diagnose(&args.models, &args.recording, &columns, supports)?;
+    if let Some(path) = &args.out {
+        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
+            let text = serde_json::to_string_pretty(&d)?;
+            write_file(path, text.as_bytes())?;
+        } else {
+            let (s, a) = tables(&d);
+            write_file(path, s.to_csv().as_bytes())?;
+            write_file(&arms_path(path), a.to_csv().as_bytes())?;
+        }
+    }
+    if args.json {
+        out.json(&d)?;
+        return Ok(true);
+    }
+    out.line(format_args!(
+        "{}: {} samples at {:.0} Hz, {} sections",
+        d.recording.display(),
+        d.samples,
+        d.sampling_hz,
+        d.sections.len()
+    ))?;
+    for (i, s) in d.sections.iter().enumerate() {
+        out.line(format_args!(
+            "section {i}: {:.1}–{:.1} m at {:.1} km/h (models of {} km/h): St_amp {:.1} ± {:.1} mm, St_ct {:.1} ± {:.1} mm (±1.96 CV RMSE), {} steady arms",
+            s.from_m,
+            s.to_m,
+            s.mean_speed_kmh,
+            s.model_speed_kmh,
+            1e3 * s.st_amp_m,
+            1.96e3 * s.st_amp_cv_rmse_m,
+            1e3 * s.st_ct_m,
+            1.96e3 * s.st_ct_cv_rmse_m,
+            s.arms
+        ))?;
+    }
+    for a in &d.arms {
+        let flag = match (a.faulty_f1, a.faulty_f2) {
+            (true, _) => "FAULTY (F1 and F2)",
+            (false, true) => "suspect (F2 only)",
+            _ => "ok",
+        };
+        out.line(format_args!(
+            "  arm at {:.1} m ({}): p_faulty {:.3} — {flag}",
+            a.x_m,
+            match a.kind {
+                Extremum::Peak => "peak",
+                Extremum::Notch => "notch",
+            },
+            a.p_faulty
+        ))?;
+    }
+    Ok(true)
+}
