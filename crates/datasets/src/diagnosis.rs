@@ -10,6 +10,9 @@ use crate::process::{Processor, RunWindows};
 use crate::recording::Recording;
 use crate::simulation::{detect_arms, table3_of, table4_rows, StudySetup};
 
+/// How much sooner than the lead-in a section aligned to a support may start (m).
+pub const ALIGN_SLACK_M: f64 = 1.0;
+
 /// Where a recording's sections lie, from the simulations' line: as long as their
 /// evaluated section, starting as far into the recording as theirs starts into a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,8 +39,9 @@ impl SectionLayout {
     }
 
     /// The sections `(from, to)` (m) of a pantograph whose centre runs from `first` to
-    /// `last` (m) with strips `spacing` (m) apart; aligned half a span past a support when
-    /// `supports` (m) are known.
+    /// `last` (m) with strips `spacing` (m) apart, one after the other from `settle_m`
+    /// past `first`; when `supports` (m) are known, from half a span past the first
+    /// support that allows (up to [`ALIGN_SLACK_M`] sooner).
     pub fn sections(
         &self,
         first: f64,
@@ -46,10 +50,13 @@ impl SectionLayout {
         supports: &[f64],
     ) -> Vec<(f64, f64)> {
         let earliest = first + self.settle_m.max(spacing / 2.0);
+        // Aligned to a support, a section may start up to `ALIGN_SLACK_M` sooner (the
+        // first sample of a run lies a step past its start).
+        let aligned = first + (self.settle_m - ALIGN_SLACK_M).max(spacing / 2.0);
         let mut from = match supports
             .iter()
             .map(|s| s + self.span_m / 2.0)
-            .find(|&s| s >= earliest)
+            .find(|&s| s >= aligned)
         {
             Some(s) => s,
             None if supports.is_empty() => earliest,

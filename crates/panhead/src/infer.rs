@@ -157,7 +157,9 @@ fn load_speed(models: &Path, speed: f64) -> Result<SpeedModels, CliError> {
         if !path.exists() {
             return Err(input(
                 &path,
-                format!("missing: the models at {key} km/h are not all there (rerun panhead reproduce)"),
+                format!(
+                    "missing: the models at {key} km/h are not all there (rerun panhead reproduce)"
+                ),
             ));
         }
         Ok(TrainedModel::load(&path)?)
@@ -269,8 +271,16 @@ pub fn diagnose(
         };
         let amp = predict_one(&m.st_amp.0, &t3, &section.table3, recording)?;
         let ct = predict_one(&m.st_ct.0, &t3, &section.table3, recording)?;
-        out.arms
-            .extend(arms(si, section, m, amp, ct, &t4, &rec.supports_m, recording)?);
+        out.arms.extend(arms(
+            si,
+            section,
+            m,
+            amp,
+            ct,
+            &t4,
+            &rec.supports_m,
+            recording,
+        )?);
         let ci = |v: f64, r: f64| [v - 1.96 * r, v + 1.96 * r];
         out.sections.push(SectionEstimate {
             from_m: section.range.0,
@@ -343,7 +353,10 @@ fn tables(d: &Diagnosis) -> (Table, Table) {
         .push("st_amp_cv_rmse_m", col(&|e| e.st_amp_cv_rmse_m))
         .push("st_ct_m", col(&|e| e.st_ct_m))
         .push("st_ct_cv_rmse_m", col(&|e| e.st_ct_cv_rmse_m))
-        .push("arms", Column::I64(s.iter().map(|e| e.arms as i64).collect()));
+        .push(
+            "arms",
+            Column::I64(s.iter().map(|e| e.arms as i64).collect()),
+        );
     let a = &d.arms;
     let acol = |f: &dyn Fn(&ArmEstimate) -> f64| Column::F64(a.iter().map(f).collect());
     let mut arms = Table::new();
@@ -365,8 +378,14 @@ fn tables(d: &Diagnosis) -> (Table, Table) {
     )
     .push("support_m", acol(&|e| e.support_m.unwrap_or(f64::NAN)))
     .push("p_faulty", acol(&|e| e.p_faulty))
-    .push("faulty_f1", Column::I64(a.iter().map(|e| e.faulty_f1 as i64).collect()))
-    .push("faulty_f2", Column::I64(a.iter().map(|e| e.faulty_f2 as i64).collect()));
+    .push(
+        "faulty_f1",
+        Column::I64(a.iter().map(|e| e.faulty_f1 as i64).collect()),
+    )
+    .push(
+        "faulty_f2",
+        Column::I64(a.iter().map(|e| e.faulty_f2 as i64).collect()),
+    );
     (sections, arms)
 }
 
@@ -404,7 +423,10 @@ pub fn run(args: InferArgs, out: &mut Out) -> Result<bool, CliError> {
         .transpose()?;
     let d = diagnose(&args.models, &args.recording, &columns, supports)?;
     if let Some(path) = &args.out {
-        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
+        if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+        {
             let text = serde_json::to_string_pretty(&d)?;
             write_file(path, text.as_bytes())?;
         } else {

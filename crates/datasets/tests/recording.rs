@@ -1,0 +1,208 @@
+//! Recordings: a simulated run written as a recording and processed in the distance
+//! domain gives the simulation's own features; a variable-speed run's match the
+//! constant-speed run's within the stated tolerances; the readers agree.
+
+use std::path::PathBuf;
+
+use panhead_datasets::diagnosis::{recording_sections, SectionLayout};
+use panhead_datasets::output::signals_table;
+use panhead_datasets::recording::{sidecar_path, RecordingMeta};
+use panhead_datasets::{
+    simulate, table3_names, Line, Recording, RecordingColumns, RunConfig, SimulationResult,
+};
+use panhead_interaction_solver::SpeedProfile;
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("panhead-rec-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+/// A 5-span line (4 spans evaluated), the paper's pantograph and randomness.
+fn config(speed: Option<SpeedProfile>) -> RunConfig {
+    let mut c = RunConfig::default();
+    // Not 200 km/h: there the samples fall exactly on the window edges (1.25 m is 90
+    // steps), where rounding alone moves a sample from one window to the next.
+    c.speed_kmh = 197.0;
+    c.st_amp = 0.2;
+    c.st_ct = 0.03;
+    c.seed = 11;
+    c.speed_profile = speed;
+    c.setup.line.catenary.geometry.spans = 5;
+    c
+}
+
+fn run(c: &RunConfig) -> SimulationResult {
+    simulate(&c.setup, &c.draw().unwrap(), c.faulty_threshold, true).unwrap()
+}
+
+fn write_recording(r: &SimulationResult, name: &str) -> PathBuf {
+    let path = scratch(name);
+    let t = signals_table(r.run.as_ref().unwrap(), &r.stagger).unwrap();
+    std::fs::write(&path, t.to_csv()).unwrap();
+    path
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / a.abs().max(b.abs()).max(1e-300)
+}
+
+#[test]
+fn a_simulated_run_as_a_recording_gives_its_features() {
+    let c = config(None);
+    let r = run(&c);
+    let path = write_recording(&r, "constant.csv");
+    let supports = Line::new(&c.setup.line).unwrap().supports().to_vec();
+    let layout = SectionLayout::of(&c.setup.line);
+    let names = RecordingColumns::default();
+    // With the survey the section is the simulation's own: the same features.
+    let rec = Recording::read(&path, &names, Some(supports)).unwrap();
+    let s = recording_sections(&rec, &c.setup, &layout).unwrap();
+    assert_eq!(s.len(), 1);
+    let worst = s[0]
+        .table3
+        .iter()
+        .zip(&r.table3)
+        .map(|(a, b)| rel(*a, *b))
+        .fold(0.0, f64::max);
+    // 2.3e-13 measured.
+    assert!(worst < 1e-9, "{worst}");
+    assert_eq!(s[0].arms.len(), r.detected.len());
+    // Only the speed, integrated from the first position: the same positions, the same
+    // features.
+    let only_speed = scratch("speed.csv");
+    let mut text = String::from(
+        "t_s,speed_kmh,acc_leading_right,acc_leading_left,acc_trailing_right,acc_trailing_left\n",
+    );
+    let run = r.run.as_ref().unwrap();
+    for i in 0..rec.len() {
+        text.push_str(&format!("{},197", rec.t_s[i]));
+        for a in &rec.acc {
+            text.push_str(&format!(",{}", a[i]));
+        }
+        text.push('\n');
+    }
+    std::fs::write(&only_speed, text).unwrap();
+    let meta = RecordingMeta {
+        x0_m: rec.x_m[0],
+        supports_m: rec.supports_m.clone(),
+        ..RecordingMeta::default()
+    };
+    std::fs::write(
+        sidecar_path(&only_speed),
+        serde_json::to_string(&meta).unwrap(),
+    )
+    .unwrap();
+    let integrated = Recording::read(&only_speed, &names, None).unwrap();
+    let worst_x = integrated
+        .x_m
+        .iter()
+        .zip(&rec.x_m)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(worst_x < 1e-9, "{worst_x} m");
+    let si = recording_sections(&integrated, &c.setup, &layout).unwrap();
+    let worst = si[0]
+        .table3
+        .iter()
+        .zip(&r.table3)
+        .map(|(a, b)| rel(*a, *b))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "{worst}");
+    assert!((run.dt - integrated.dt).abs() < 1e-12);
+    // Without the survey the section starts from the first sample, one step (1.4 cm)
+    // later than the simulation's: 9.9e-4 at most measured, the PSD's wavelengths equal.
+    let rec = Recording::read(&path, &names, None).unwrap();
+    let s = recording_sections(&rec, &c.setup, &layout).unwrap();
+    for (name, (a, b)) in table3_names().iter().zip(s[0].table3.iter().zip(&r.table3)) {
+        assert!(rel(*a, *b) < 5e-3, "{name}: {a} vs {b}");
+    }
+}
+
+#[test]
+fn variable_speed_features_match_constant_speed() {
+    let base = run(&config(None));
+    let ramp = SpeedProfile::over_position(vec![[0.0, 177.0], [275.0, 217.0]]);
+    let varying = run(&config(Some(ramp)));
+    // Rt_stag window by window: correlation 0.991 measured.
+    let (ra, rb) = (&varying.windows.strips[0].rt, &base.windows.strips[0].rt);
+    assert_eq!(ra.len(), rb.len());
+    let n = ra.len() as f64;
+    let (ma, mb) = (ra.iter().sum::<f64>() / n, rb.iter().sum::<f64>() / n);
+    let cov: f64 = ra.iter().zip(rb).map(|(a, b)| (a - ma) * (b - mb)).sum();
+    let va: f64 = ra.iter().map(|a| (a - ma).powi(2)).sum();
+    let vb: f64 = rb.iter().map(|b| (b - mb).powi(2)).sum();
+    let corr = cov / (va * vb).sqrt();
+    assert!(corr > 0.98, "{corr}");
+    assert_eq!(varying.detected.len(), base.detected.len());
+    // The means and spreads of SAWP and Rt_stag: within 10 % (6.6 % at most measured,
+    // trailing right SAWP; the speed is ±10 % about the constant run's). The features of
+    // extrema and the PSD's peaks move more (up to 55 % and 20 %; two PSD peaks of
+    // nearly equal height swap ranks), so they are not compared.
+    for (name, (a, b)) in table3_names()
+        .iter()
+        .zip(varying.table3.iter().zip(&base.table3))
+    {
+        let stable =
+            name.contains("sawp_mean") || name.ends_with("rt_mean") || name.ends_with("rt_std");
+        if stable {
+            assert!(rel(*a, *b) < 0.1, "{name}: {a} vs {b}");
+        }
+    }
+}
+
+#[test]
+fn csv_parquet_and_npy_read_alike() {
+    let c = config(None);
+    let r = run(&c);
+    let t = signals_table(r.run.as_ref().unwrap(), &r.stagger).unwrap();
+    let names = RecordingColumns::default();
+    let csv = scratch("alike.csv");
+    std::fs::write(&csv, t.to_csv()).unwrap();
+    let pq = scratch("alike.parquet");
+    std::fs::write(&pq, t.to_parquet().unwrap()).unwrap();
+    let a = Recording::read(&csv, &names, None).unwrap();
+    let b = Recording::read(&pq, &names, None).unwrap();
+    assert_eq!(a, b);
+    // A 2-D float32 `.npy` with its sidecar naming the columns, renamed columns too.
+    let cols = ["time", "x_m", "a", "b", "c", "d"];
+    let mut arr = ndarray::Array2::<f32>::zeros((a.len(), cols.len()));
+    for i in 0..a.len() {
+        arr[[i, 0]] = a.t_s[i] as f32;
+        arr[[i, 1]] = a.x_m[i] as f32;
+        for k in 0..4 {
+            arr[[i, 2 + k]] = a.acc[k][i] as f32;
+        }
+    }
+    let npy = scratch("alike.npy");
+    ndarray_npy::write_npy(&npy, &arr).unwrap();
+    let meta = RecordingMeta {
+        columns: cols.iter().map(|s| s.to_string()).collect(),
+        ..RecordingMeta::default()
+    };
+    std::fs::write(sidecar_path(&npy), serde_json::to_string(&meta).unwrap()).unwrap();
+    let mut renamed = RecordingColumns::default();
+    for (key, name) in [
+        ("t_s", "time"),
+        ("acc_leading_right", "a"),
+        ("acc_leading_left", "b"),
+        ("acc_trailing_right", "c"),
+        ("acc_trailing_left", "d"),
+    ] {
+        renamed.rename(key, name).unwrap();
+    }
+    let n = Recording::read(&npy, &renamed, None).unwrap();
+    assert_eq!(n.len(), a.len());
+    let close = |u: &[f64], v: &[f64], tol: f64| {
+        u.iter()
+            .zip(v)
+            .all(|(x, y)| (x - y).abs() <= tol * x.abs().max(1.0))
+    };
+    assert!(close(&n.x_m, &a.x_m, 1e-6));
+    for k in 0..4 {
+        assert!(close(&n.acc[k], &a.acc[k], 1e-6));
+    }
+    // Float32 times of a few seconds jitter the 0.25 ms steps by up to 0.2 %, inside the
+    // sampling tolerance.
+    assert!((n.dt - a.dt).abs() < 2e-3 * a.dt);
+}
