@@ -279,6 +279,57 @@ const CASES: &[Case] = &[
         needle: "st_amp",
         no_output: Some("sim2"),
     },
+    // Speeds that vary: a reversing pantograph, knots out of order, a shape out of range.
+    Case {
+        files: &[(
+            "profile.toml",
+            "speed_profile = { basis = \"position\", points = [[0.0, 200.0], [100.0, -5.0]] }\n",
+        )],
+        args: &[
+            "simulate",
+            "--config",
+            "{d}/profile.toml",
+            "--out",
+            "{d}/sim3",
+        ],
+        needle: "`speed_profile.points[1][1]` = -5: must be finite and > 0 km/h",
+        no_output: Some("sim3"),
+    },
+    Case {
+        files: &[(
+            "order.toml",
+            "speed_profile = { basis = \"time\", points = [[2.0, 200.0], [1.0, 100.0]] }\n",
+        )],
+        args: &[
+            "simulate",
+            "--config",
+            "{d}/order.toml",
+            "--out",
+            "{d}/sim4",
+        ],
+        needle: "`speed_profile.points[1][0]` = 1: must be above the previous knot",
+        no_output: Some("sim4"),
+    },
+    Case {
+        files: &[(
+            "ramp.toml",
+            "name = \"v\"\n[speed_variation]\nshape = \"ramp\"\nchange = 2.5\n",
+        )],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/ramp.toml",
+            "--speed",
+            "100",
+            "--count",
+            "1",
+            "--out",
+            "{d}/ds_ramp",
+        ],
+        needle: "speed_variation.change = 2.5",
+        no_output: Some("ds_ramp"),
+    },
     // Messages that once blamed the wrong thing.
     Case {
         files: &[(
@@ -487,4 +538,191 @@ fn an_old_model_file_is_refused() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("retrain") && err.contains("old.json"), "{err}");
     assert!(!out.exists());
+}
+
+/// A recording of `rows` samples at `rate` Hz (position and the four accelerations),
+/// each row passed through `edit(row, cells)` first.
+fn recording(rows: usize, rate: f64, edit: &dyn Fn(usize, &mut Vec<String>)) -> String {
+    let mut text = String::from(
+        "t_s,x_m,acc_leading_right,acc_leading_left,acc_trailing_right,acc_trailing_left\n",
+    );
+    for i in 0..rows {
+        let t = i as f64 / rate;
+        let a = (t * 60.0).sin();
+        let mut cells = vec![
+            t.to_string(),
+            (5.0 + 50.0 * t).to_string(),
+            a.to_string(),
+            (0.5 * a).to_string(),
+            a.to_string(),
+            (0.5 * a).to_string(),
+        ];
+        edit(i, &mut cells);
+        text.push_str(&cells.join(","));
+        text.push('\n');
+    }
+    text
+}
+
+/// `panhead infer` refuses a bad recording before any work, naming the row and the
+/// problem, and writes nothing.
+#[test]
+fn bad_recordings_are_clear_errors() {
+    let d = scratch().join("recordings");
+    std::fs::create_dir_all(&d).unwrap();
+    // A models folder: the profile is all the checks of the recording need.
+    let models = d.join("models");
+    std::fs::create_dir_all(&models).unwrap();
+    std::fs::write(models.join("profile.json"), "{}").unwrap();
+    let fine = |_: usize, _: &mut Vec<String>| {};
+    let cases: Vec<(&str, Vec<u8>, &[&str], &str)> = vec![
+        (
+            "gap.csv",
+            recording(2000, 1000.0, &|i, c| {
+                if i >= 700 {
+                    c[0] = (i as f64 / 1000.0 + 0.05).to_string();
+                }
+            })
+            .into_bytes(),
+            &[],
+            "row 701: a gap: Δt = 0.051",
+        ),
+        (
+            "back.csv",
+            recording(2000, 1000.0, &|i, c| {
+                if i == 300 {
+                    c[0] = "0.1".into();
+                }
+            })
+            .into_bytes(),
+            &[],
+            "row 301: time 0.1 s does not follow",
+        ),
+        (
+            "nan.csv",
+            recording(2000, 1000.0, &|i, c| {
+                if (400..412).contains(&i) {
+                    c[3] = if i % 2 == 0 {
+                        String::new()
+                    } else {
+                        "NaN".into()
+                    };
+                }
+            })
+            .into_bytes(),
+            &[],
+            "row 401: acc_leading_left is missing or not finite for 12 rows",
+        ),
+        (
+            "text.csv",
+            recording(2000, 1000.0, &|i, c| {
+                if i == 9 {
+                    c[2] = "n/a".into();
+                }
+            })
+            .into_bytes(),
+            &[],
+            "row 10: acc_leading_right = \"n/a\" is not a number",
+        ),
+        (
+            "reverse.csv",
+            recording(2000, 1000.0, &|i, c| {
+                if i >= 1200 {
+                    c[1] = (5.0 + 60.0 - 50.0 * (i as f64 / 1000.0 - 1.2)).to_string();
+                }
+            })
+            .into_bytes(),
+            &[],
+            "row 1202: position",
+        ),
+        (
+            "speed.csv",
+            recording(2000, 1000.0, &|i, c| {
+                c[1] = if i == 50 { "-3".into() } else { "180".into() };
+            })
+            .replacen("x_m", "speed_kmh", 1)
+            .into_bytes(),
+            &[],
+            "row 51: speed_kmh = -3 km/h is negative",
+        ),
+        (
+            "slow.csv",
+            recording(2000, 80.0, &fine).into_bytes(),
+            &[],
+            "sampled at 80.0 Hz: the SAWP band reaches 50 Hz, so the rate must exceed 100 Hz",
+        ),
+        (
+            "missing.csv",
+            recording(2000, 1000.0, &fine)
+                .replace(",acc_trailing_left", ",other")
+                .into_bytes(),
+            &[],
+            "no column \"acc_trailing_left\"",
+        ),
+        (
+            "short.csv",
+            recording(2000, 1000.0, &fine).into_bytes(),
+            &[],
+            "at least one section: 715 m",
+        ),
+        (
+            "renamed.csv",
+            recording(2000, 1000.0, &fine).into_bytes(),
+            &["--column", "time=t"],
+            "recording column \"time\": must be one of t_s",
+        ),
+        (
+            "bare.npy",
+            b"\x93NUMPY\x01\x00".to_vec(),
+            &[],
+            "needs the sidecar",
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (name, content, extra, needle) in &cases {
+        let path = d.join(name);
+        std::fs::write(&path, content).unwrap();
+        let out = d.join(format!("{name}.diag.json"));
+        let mut args = vec![
+            "infer".to_string(),
+            "--models".into(),
+            models.to_string_lossy().into(),
+            "--recording".into(),
+            path.to_string_lossy().into(),
+            "--out".into(),
+            out.to_string_lossy().into(),
+        ];
+        args.extend(extra.iter().map(|s| s.to_string()));
+        let o = Command::new(env!("CARGO_BIN_EXE_panhead"))
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        if o.status.code() != Some(2)
+            || err.contains("panicked")
+            || !err.contains(needle)
+            || out.exists()
+        {
+            failures.push(format!(
+                "{name}: exit {:?}, stderr {err:?}",
+                o.status.code()
+            ));
+        }
+    }
+    // A folder that `panhead reproduce` did not make.
+    let o = Command::new(env!("CARGO_BIN_EXE_panhead"))
+        .args([
+            "infer",
+            "--models",
+            d.to_str().unwrap(),
+            "--recording",
+            "x.csv",
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    if o.status.code() != Some(2) || !err.contains("no profile.json") {
+        failures.push(format!("no profile: {err:?}"));
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -575,8 +575,8 @@ impl Recording {
             return Err(corrupt(
                 source,
                 format!(
-                    "sampled at {rate} Hz: the SAWP band reaches {fmax} Hz, so the rate must \
-                     exceed {} Hz",
+                    "sampled at {rate:.1} Hz: the SAWP band reaches {fmax} Hz, so the rate \
+                     must exceed {} Hz",
                     2.0 * fmax
                 ),
             ));

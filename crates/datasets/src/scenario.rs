@@ -71,6 +71,11 @@ pub enum SpeedVariation {
 }
 
 impl SpeedVariation {
+    /// Whether the speed is constant.
+    pub fn is_none(&self) -> bool {
+        *self == Self::None
+    }
+
     /// Checks the shape.
     pub fn validate(&self) -> Result<(), DatasetError> {
         match *self {
@@ -148,7 +153,9 @@ pub struct Scenario {
     pub name: String,
     /// σ of each simulation's speed around the nominal speed (km/h), ≥ 0; paper 2.5.
     pub speed_std_kmh: f64,
-    /// How the speed varies along each run (the paper: not at all).
+    /// How the speed varies along each run (the paper: not at all; left out of files
+    /// then, so constant-speed manifests keep their bytes).
+    #[serde(skip_serializing_if = "SpeedVariation::is_none")]
     pub speed_variation: SpeedVariation,
     /// The stagger draw.
     pub stagger: StaggerDraw,
