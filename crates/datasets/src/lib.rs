@@ -26,6 +26,22 @@
 //! # Ok(())
 //! # }
 //! ```
+//!
+//! A recording diagnosed section by section (the models are the `panhead` program's
+//! business; this gives their inputs):
+//! ```no_run
+//! use panhead_datasets::{recording_sections, Recording, RecordingColumns, SectionLayout, StudySetup};
+//!
+//! # fn main() -> Result<(), panhead_datasets::DatasetError> {
+//! let setup = StudySetup::default();
+//! let rec = Recording::read("run.csv".as_ref(), &RecordingColumns::default(), None)?;
+//! rec.check_rate("run.csv".as_ref(), setup.processing.band.fmax)?;
+//! for s in recording_sections(&rec, &setup, &SectionLayout::of(&setup.line))? {
+//!     println!("{:?} m at {:.1} km/h: {} steady arms", s.range, s.mean_speed_kmh, s.arms.len());
+//! }
+//! # Ok(())
+//! # }
+//! ```
 
 #![warn(missing_docs)]
 

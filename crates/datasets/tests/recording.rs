@@ -135,10 +135,10 @@ fn variable_speed_features_match_constant_speed() {
     let corr = cov / (va * vb).sqrt();
     assert!(corr > 0.98, "{corr}");
     assert_eq!(varying.detected.len(), base.detected.len());
-    // The means and spreads of SAWP and Rt_stag: within 10 % (6.6 % at most measured,
-    // trailing right SAWP; the speed is ±10 % about the constant run's). The features of
-    // extrema and the PSD's peaks move more (up to 55 % and 20 %; two PSD peaks of
-    // nearly equal height swap ranks), so they are not compared.
+    // The means and spreads of SAWP and Rt_stag: within 10 % (7.5 % at most measured,
+    // the leading strip's left SAWP spread; the speed is ±10 % about the constant
+    // run's). The features of extrema and the PSD's peaks move more (up to 55 % and
+    // 20 %; two PSD peaks of nearly equal height swap ranks), so they are not compared.
     for (name, (a, b)) in table3_names()
         .iter()
         .zip(varying.table3.iter().zip(&base.table3))

@@ -466,8 +466,11 @@ pub fn run(args: InferArgs, out: &mut Out) -> Result<bool, CliError> {
             (false, true) => "suspect (F2 only)",
             _ => "ok",
         };
+        let support = a
+            .support_m
+            .map_or(String::new(), |s| format!(", support at {s:.1} m"));
         out.line(format_args!(
-            "  arm at {:.1} m ({}): p_faulty {:.3} — {flag}",
+            "  arm at {:.1} m ({}{support}): p_faulty {:.3} — {flag}",
             a.x_m,
             match a.kind {
                 Extremum::Peak => "peak",
