@@ -13,11 +13,16 @@ here=$(cd "$(dirname "$0")" && pwd)
 bin=${PANHEAD:-$here/../../target/release/panhead}
 mkdir -p "$out"
 echo "variation,speed_kmh,model,rows,rmse_m,aucpr" > "$out/scores.tmp"
-for variation in ramp_plus10 ramp_plus20 ramp_minus20 sine_10; do
+# "constant" is the reproduce folder's own Scenario 3: the same draws at constant speed.
+for variation in constant ramp_plus10 ramp_plus20 ramp_minus20 sine_10; do
   for speed in 100 200 300; do
     dir=$out/${variation}_$speed
-    "$bin" dataset generate --scenario "$here/variable_speed/$variation.toml" \
-      --speed "$speed" --count "$runs" --seed "$seed" --out "$dir" >&2
+    if [ "$variation" = constant ]; then
+      dir=$models/datasets/sc3_$speed
+    else
+      "$bin" dataset generate --scenario "$here/variable_speed/$variation.toml" \
+        --speed "$speed" --count "$runs" --seed "$seed" --out "$dir" >&2
+    fi
     for m in st_amp st_ct sa; do
       data=$dir/table3.csv
       [ "$m" = sa ] && data=$dir/table4.csv
@@ -31,4 +36,4 @@ print(','.join(str(v) for v in ['$variation', $speed, '$m', s['rows'], s.get('rm
   done
 done
 mv "$out/scores.tmp" "$out/scores.csv"
-echo "wrote $out/scores.csv" >&2
+python3 "$here/variable_speed_table.py" "$out/scores.csv"

@@ -1,5 +1,6 @@
 //! Tabular data: a row-major feature matrix with named columns and a target.
 
+use ndarray::ArrayView2;
 use crate::error::{MlError, Result};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -64,6 +65,24 @@ impl Features {
             });
         }
         Ok(Features { names, values })
+    }
+
+    /// Builds a matrix from an ndarray view (rows × features), checked as [`Self::new`].
+    pub fn from_array(names: Vec<String>, x: ArrayView2<'_, f64>) -> Result<Self> {
+        if x.ncols() != names.len() {
+            return Err(MlError::InvalidParameter {
+                field: "x".into(),
+                value: format!("{} columns", x.ncols()),
+                allowed: format!("one per name, {}", names.len()),
+            });
+        }
+        Self::new(names, x.iter().copied().collect())
+    }
+
+    /// The matrix as an ndarray view, rows × features, without a copy.
+    pub fn view(&self) -> ArrayView2<'_, f64> {
+        ArrayView2::from_shape((self.rows(), self.cols()), &self.values)
+            .expect("values are rows × cols")
     }
 
     /// Number of rows.

@@ -95,3 +95,20 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn features_round_trip_through_ndarray_views() {
+    let f = panhead_ml::Features::new(
+        vec!["a".into(), "b".into()],
+        vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+    )
+    .unwrap();
+    let v = f.view();
+    assert_eq!(v.dim(), (3, 2));
+    assert_eq!(v[[2, 1]], 6.0);
+    // A transposed (non-contiguous) view is read element by element.
+    let t = ndarray::Array2::from_shape_vec((2, 3), vec![1.0, 3.0, 5.0, 2.0, 4.0, 6.0]).unwrap();
+    let g = panhead_ml::Features::from_array(f.names.clone(), t.t()).unwrap();
+    assert_eq!(g, f);
+    assert!(panhead_ml::Features::from_array(vec!["a".into()], t.t()).is_err());
+}

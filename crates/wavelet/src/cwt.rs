@@ -6,6 +6,7 @@
 
 use std::sync::Arc;
 
+use ndarray::{Array2, ArrayView1, ArrayViewMut1};
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
 
@@ -286,6 +287,40 @@ impl MorletCwt {
             out.push(self.work[..self.n].iter().map(|c| c.norm_sqr()).collect());
         }
         Ok(out)
+    }
+
+    /// Wavelet power as an ndarray matrix, scales × samples, from a signal view (read in
+    /// place when it is contiguous).
+    pub fn power_array(&mut self, x: ArrayView1<'_, f64>) -> Result<Array2<f64>, WaveletError> {
+        let x = x.as_standard_layout();
+        self.load(x.as_slice().expect("standard layout"))?;
+        let mut out = Array2::zeros((self.scales.len(), self.n));
+        for (j, mut row) in out.rows_mut().into_iter().enumerate() {
+            self.scale_inplace(j);
+            for (o, c) in row.iter_mut().zip(&self.work[..self.n]) {
+                *o = c.norm_sqr();
+            }
+        }
+        Ok(out)
+    }
+
+    /// [`Self::sawp_inplace`] between ndarray views (no copy when both are contiguous).
+    pub fn sawp_view_inplace(
+        &mut self,
+        x: ArrayView1<'_, f64>,
+        mut out: ArrayViewMut1<'_, f64>,
+    ) -> Result<(), WaveletError> {
+        let x = x.as_standard_layout();
+        let x = x.as_slice().expect("standard layout");
+        match out.as_slice_mut() {
+            Some(o) => self.sawp_inplace(x, o),
+            None => {
+                let mut tmp = vec![0.0; out.len()];
+                self.sawp_inplace(x, &mut tmp)?;
+                out.iter_mut().zip(tmp).for_each(|(o, v)| *o = v);
+                Ok(())
+            }
+        }
     }
 
     /// Scale-averaged wavelet power (T&C Eq. 24, paper Eq. 20) into `out`:
