@@ -127,10 +127,11 @@ pub fn recording_sections(
         });
     }
     let mut processor = Processor::new(setup.processing)?;
+    let windows = processor.process_recording(rec, spacing, &ranges)?;
     ranges
         .into_iter()
-        .map(|range| {
-            let windows = processor.process_recording(rec, spacing, range)?;
+        .zip(windows)
+        .map(|(range, windows)| {
             let table3 = table3_of(&windows, setup)?;
             let arms = detect_arms(&windows, setup)?;
             let mean_speed_kmh = rec.mean_speed_kmh(range.0, range.1).unwrap_or(f64::NAN);

@@ -143,32 +143,47 @@ impl Processor {
         self.process_strips(out.dt, &strips, section)
     }
 
-    /// The same for a recording: each strip's positions are the pantograph centre's
-    /// shifted by half the strip spacing `strip_spacing` (m), the leading strip ahead.
+    /// The same for a recording, over each of `sections` (m): SAWP once over the whole
+    /// recording, then each section's windows. Each strip's positions are the pantograph
+    /// centre's shifted by half the strip spacing `strip_spacing` (m), the leading strip
+    /// ahead; each section's [`StripTrace`] keeps the per-sample SAWP of the samples
+    /// inside it.
     pub fn process_recording(
         &mut self,
         rec: &Recording,
         strip_spacing: f64,
-        section: (f64, f64),
-    ) -> Result<RunWindows, DatasetError> {
+        sections: &[(f64, f64)],
+    ) -> Result<Vec<RunWindows>, DatasetError> {
         let half = strip_spacing / 2.0;
-        let lead: Vec<f64> = rec.x_m.iter().map(|x| x + half).collect();
-        let trail: Vec<f64> = rec.x_m.iter().map(|x| x - half).collect();
-        let strips = [
-            StripInput {
-                name: STRIPS[0],
-                x: &lead,
-                right: &rec.acc[0],
-                left: &rec.acc[1],
-            },
-            StripInput {
-                name: STRIPS[1],
-                x: &trail,
-                right: &rec.acc[2],
-                left: &rec.acc[3],
-            },
-        ];
-        self.process_strips(rec.dt, &strips, section)
+        let x: [Vec<f64>; 2] = [half, -half].map(|h| rec.x_m.iter().map(|x| x + h).collect());
+        let sawp = [0, 1, 2, 3]
+            .into_iter()
+            .map(|k| self.sawp(&rec.acc[k], rec.dt))
+            .collect::<Result<Vec<_>, _>>()?;
+        sections
+            .iter()
+            .map(|&section| {
+                let strips = (0..2)
+                    .map(|s| {
+                        let (i0, i1) = (
+                            x[s].partition_point(|&p| p < section.0),
+                            x[s].partition_point(|&p| p < section.1),
+                        );
+                        let mut t = self.window_strip(
+                            STRIPS[s],
+                            &x[s][i0..i1],
+                            &sawp[2 * s][i0..i1],
+                            &sawp[2 * s + 1][i0..i1],
+                            section,
+                        )?;
+                        t.sawp_right = sawp[2 * s][i0..i1].to_vec();
+                        t.sawp_left = sawp[2 * s + 1][i0..i1].to_vec();
+                        Ok(t)
+                    })
+                    .collect::<Result<Vec<_>, DatasetError>>()?;
+                Ok(windows_of(strips, &self.processing.window, section))
+            })
+            .collect()
     }
 
     /// SAWP in time at sampling interval `dt` (s), then windows over `section` (m) in
@@ -180,32 +195,53 @@ impl Processor {
         section: (f64, f64),
     ) -> Result<RunWindows, DatasetError> {
         let mut traces = Vec::with_capacity(strips.len());
-        let (mut centre, mut start) = (Vec::new(), Vec::new());
         for strip in strips {
             let sawp_right = self.sawp(strip.right, dt)?;
             let sawp_left = self.sawp(strip.left, dt)?;
-            let window = self.processing.window;
-            let wr = window.apply(strip.x, &sawp_right, section.0, section.1)?;
-            let wl = window.apply(strip.x, &sawp_left, section.0, section.1)?;
-            let windows = StripSignals {
-                name: strip.name.into(),
-                sawp_right: wr.mean,
-                sawp_left: wl.mean,
-            };
-            let rt = windows.rt_stag()?;
-            centre = wr.centre;
-            start = wr.start;
-            traces.push(StripTrace {
-                sawp_right,
-                sawp_left,
-                windows,
-                rt,
-            });
+            let mut t = self.window_strip(strip.name, strip.x, &sawp_right, &sawp_left, section)?;
+            t.sawp_right = sawp_right;
+            t.sawp_left = sawp_left;
+            traces.push(t);
         }
-        Ok(RunWindows {
-            centre,
-            start,
-            strips: traces,
+        Ok(windows_of(traces, &self.processing.window, section))
+    }
+
+    /// One strip's window means over `section` and its `Rt_stag` (the per-sample SAWP
+    /// is left empty for the caller).
+    fn window_strip(
+        &self,
+        name: &str,
+        x: &[f64],
+        sawp_right: &[f64],
+        sawp_left: &[f64],
+        section: (f64, f64),
+    ) -> Result<StripTrace, DatasetError> {
+        let window = self.processing.window;
+        let windows = StripSignals {
+            name: name.into(),
+            sawp_right: window.apply(x, sawp_right, section.0, section.1)?.mean,
+            sawp_left: window.apply(x, sawp_left, section.0, section.1)?.mean,
+        };
+        let rt = windows.rt_stag()?;
+        Ok(StripTrace {
+            sawp_right: Vec::new(),
+            sawp_left: Vec::new(),
+            windows,
+            rt,
         })
+    }
+}
+
+/// The strips' traces on the window grid of `window` over `section`.
+fn windows_of(strips: Vec<StripTrace>, window: &MovingWindow, section: (f64, f64)) -> RunWindows {
+    let count = strips.first().map_or(0, |s| s.rt.len());
+    let start: Vec<f64> = (0..count)
+        .map(|k| section.0 + k as f64 * window.hop())
+        .collect();
+    let centre = start.iter().map(|a| a + window.length / 2.0).collect();
+    RunWindows {
+        centre,
+        start,
+        strips,
     }
 }

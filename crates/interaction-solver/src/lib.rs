@@ -34,7 +34,8 @@
 //! let cat = Catenary::new(&config)?;
 //! let panto = LumpedPantograph::new(&LumpedConfig::default())?;
 //! let sim = Simulation::new(&cat, IntegrationParameters::default())?;
-//! let run = [PantographRun { model: &panto, start: 10.0, speed_kmh: 200.0 }];
+//! // 200 km/h throughout; `SpeedProfile::over_time` / `over_position` make it vary.
+//! let run = [PantographRun::constant(&panto, 10.0, 200.0)];
 //! let out = sim.run(&run, &LineGeometry::straight(), 0.5)?;
 //! let f = &out.contacts[0].force;
 //! let mean = f.iter().sum::<f64>() / f.len() as f64;

@@ -1,7 +1,7 @@
 //! Tabular data: a row-major feature matrix with named columns and a target.
 
-use ndarray::ArrayView2;
 use crate::error::{MlError, Result};
+use ndarray::ArrayView2;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

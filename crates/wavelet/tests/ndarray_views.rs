@@ -22,6 +22,7 @@ fn views_equal_slices() {
     let mut m = Array2::<f64>::zeros((n, 2));
     m.column_mut(1).assign(&Array1::from(x));
     let mut out = Array2::<f64>::zeros((n, 3));
-    cwt.sawp_view_inplace(m.column(1), out.column_mut(2)).unwrap();
+    cwt.sawp_view_inplace(m.column(1), out.column_mut(2))
+        .unwrap();
     assert_eq!(out.column(2).to_vec(), sawp);
 }
