@@ -10,6 +10,7 @@ use linfa_elasticnet::ElasticNet;
 use linfa_logistic::LogisticRegression;
 use ndarray::{Array1, Array2, Axis};
 
+/// Reads a CSV; a text target is 0 for `healthy`, 1 otherwise.
 fn read(path: &str, target: &str) -> (Array2<f64>, Array1<f64>) {
     let mut r = csv::Reader::from_path(path).unwrap();
     let names: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
@@ -18,7 +19,9 @@ fn read(path: &str, target: &str) -> (Array2<f64>, Array1<f64>) {
     for rec in r.records() {
         let rec = rec.unwrap();
         for (j, v) in rec.iter().enumerate() {
-            let v: f64 = v.parse().unwrap();
+            let v: f64 = v
+                .parse()
+                .unwrap_or(if v == "healthy" { 0.0 } else { 1.0 });
             if j == t {
                 y.push(v);
             } else {
@@ -111,9 +114,12 @@ fn main() {
                 oof[i] = p[k];
             }
         }
+        // Which class `predict_probabilities` is for is not documented; both are shown.
+        let flipped: Vec<f64> = oof.iter().map(|p| 1.0 - p).collect();
         println!(
-            "linfa-logistic alpha {alpha}: CV AUC-PR {:.4} ({:.3} s)",
+            "linfa-logistic alpha {alpha}: CV AUC-PR {:.4} as given, {:.4} as 1 − p ({:.3} s)",
             aucpr(&oof, y.as_slice().unwrap()),
+            aucpr(&flipped, y.as_slice().unwrap()),
             t0.elapsed().as_secs_f64()
         );
     }
