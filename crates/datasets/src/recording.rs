@@ -298,9 +298,41 @@ fn read_parquet(path: &Path, wanted: &[&str]) -> Result<Columns, DatasetError> {
     })
 }
 
-fn read_npy(path: &Path, wanted: &[&str], meta: &RecordingMeta) -> Result<Columns, DatasetError> {
-    use ndarray::ArrayView2;
+/// The columns of a `.npy` array of float64 or float32: a 1-D array is one column, a 2-D
+/// one is samples × columns (C or Fortran order, this machine's byte order). The bytes
+/// are viewed in place, so a header that claims more data than the file holds is refused
+/// before any allocation; the error says why the array could not be read.
+pub fn npy_columns(bytes: &[u8]) -> Result<Vec<Vec<f64>>, String> {
+    use ndarray::{ArrayView1, ArrayView2};
     use ndarray_npy::ViewNpyExt;
+    // A view needs the data aligned for its element type; `fs::read` gives no promise.
+    let mut copy = Vec::new();
+    let buf = if bytes.as_ptr().align_offset(8) == 0 {
+        bytes
+    } else {
+        copy.resize(bytes.len() + 8, 0u8);
+        let k = copy.as_ptr().align_offset(8);
+        copy[k..k + bytes.len()].copy_from_slice(bytes);
+        &copy[k..k + bytes.len()]
+    };
+    let wide = |v: &[f32]| -> Vec<f64> { v.iter().map(|&x| f64::from(x)).collect() };
+    if let Ok(a) = ArrayView1::<f64>::view_npy(buf) {
+        Ok(vec![a.to_vec()])
+    } else if let Ok(a) = ArrayView1::<f32>::view_npy(buf) {
+        Ok(vec![wide(&a.to_vec())])
+    } else if let Ok(a) = ArrayView2::<f64>::view_npy(buf) {
+        Ok(a.columns().into_iter().map(|c| c.to_vec()).collect())
+    } else if let Ok(a) = ArrayView2::<f32>::view_npy(buf) {
+        Ok(a.columns().into_iter().map(|c| wide(&c.to_vec())).collect())
+    } else {
+        Err(ArrayView2::<f64>::view_npy(buf)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default())
+    }
+}
+
+fn read_npy(path: &Path, wanted: &[&str], meta: &RecordingMeta) -> Result<Columns, DatasetError> {
     if meta.columns.is_empty() {
         return Err(corrupt(
             path,
@@ -314,35 +346,12 @@ fn read_npy(path: &Path, wanted: &[&str], meta: &RecordingMeta) -> Result<Column
         path: path.to_path_buf(),
         source,
     })?;
-    // A view needs the data aligned for its element type; `fs::read` gives no promise.
-    let mut copy = Vec::new();
-    let buf = if bytes.as_ptr().align_offset(8) == 0 {
-        &bytes[..]
-    } else {
-        copy.resize(bytes.len() + 8, 0u8);
-        let k = copy.as_ptr().align_offset(8);
-        copy[k..k + bytes.len()].copy_from_slice(&bytes);
-        &copy[k..k + bytes.len()]
-    };
-    // Viewed in place: a header that claims more data than the file holds is an error
-    // before anything is allocated.
-    let columns: Vec<Vec<f64>> = if let Ok(a) = ArrayView2::<f64>::view_npy(buf) {
-        a.columns().into_iter().map(|c| c.to_vec()).collect()
-    } else if let Ok(a) = ArrayView2::<f32>::view_npy(buf) {
-        a.columns()
-            .into_iter()
-            .map(|c| c.iter().map(|&v| f64::from(v)).collect())
-            .collect()
-    } else {
-        let why = ArrayView2::<f64>::view_npy(buf)
-            .err()
-            .map(|e| e.to_string())
-            .unwrap_or_default();
-        return Err(corrupt(
+    let columns = npy_columns(&bytes).map_err(|why| {
+        corrupt(
             path,
             format!("not a 2-D float64 or float32 array (samples × columns): {why}"),
-        ));
-    };
+        )
+    })?;
     if columns.len() != meta.columns.len() {
         return Err(corrupt(
             path,

@@ -1,9 +1,7 @@
-//! Reading one signal from a CSV column or a `.npy` vector (ndarray-npy), and writing one.
+//! Reading one signal from a CSV column or a `.npy` vector (through the datasets crate's
+//! ndarray-npy reader), and writing one.
 
 use std::path::Path;
-
-use ndarray::{ArrayView1, ArrayView2};
-use ndarray_npy::ViewNpyExt;
 
 use crate::error::CliError;
 
@@ -71,40 +69,26 @@ pub fn read_signal(path: &Path) -> Result<Vec<f64>, CliError> {
 /// viewed in place, so a header that claims more data than the file holds is refused
 /// before any allocation.
 fn read_npy(path: &Path, bytes: &[u8]) -> Result<Vec<f64>, CliError> {
-    // A view needs the data aligned for its element type; `fs::read` gives no promise.
-    let mut copy = Vec::new();
-    let buf = if bytes.as_ptr().align_offset(8) == 0 {
-        bytes
-    } else {
-        copy.resize(bytes.len() + 8, 0u8);
-        let k = copy.as_ptr().align_offset(8);
-        copy[k..k + bytes.len()].copy_from_slice(bytes);
-        &copy[k..k + bytes.len()]
-    };
-    let values: Vec<f64> = if let Ok(a) = ArrayView1::<f64>::view_npy(buf) {
-        a.to_vec()
-    } else if let Ok(a) = ArrayView1::<f32>::view_npy(buf) {
-        a.iter().map(|&v| f64::from(v)).collect()
-    } else if let Ok(a) = ArrayView2::<f64>::view_npy(buf) {
-        one_column(path, a.shape())?;
-        a.iter().copied().collect()
-    } else if let Ok(a) = ArrayView2::<f32>::view_npy(buf) {
-        one_column(path, a.shape())?;
-        a.iter().map(|&v| f64::from(v)).collect()
-    } else {
-        let why = ArrayView1::<f64>::view_npy(buf)
-            .err()
-            .map(|e| e.to_string())
-            .unwrap_or_default();
-        return Err(bad(
+    let columns = panhead_datasets::recording::npy_columns(bytes).map_err(|why| {
+        bad(
             path,
             0,
             format!(
                 "not a float64 or float32 vector (1-D, or one column of a 2-D array, in \
                  this machine's byte order): {why}"
             ),
+        )
+    })?;
+    // One column, or one row (each column then holds a single sample).
+    let (cols, rows) = (columns.len(), columns.first().map_or(0, Vec::len));
+    if cols > 1 && rows > 1 {
+        return Err(bad(
+            path,
+            0,
+            format!("a 2-D array must be one column or one row, shape is [{rows}, {cols}]"),
         ));
-    };
+    }
+    let values: Vec<f64> = columns.concat();
     if let Some(i) = values.iter().position(|v| !v.is_finite()) {
         return Err(bad(
             path,
@@ -113,18 +97,6 @@ fn read_npy(path: &Path, bytes: &[u8]) -> Result<Vec<f64>, CliError> {
         ));
     }
     Ok(values)
-}
-
-/// A 2-D signal must be one column or one row.
-fn one_column(path: &Path, shape: &[usize]) -> Result<(), CliError> {
-    if shape.iter().filter(|&&d| d > 1).count() > 1 {
-        return Err(bad(
-            path,
-            0,
-            format!("a 2-D array must be one column or one row, shape is {shape:?}"),
-        ));
-    }
-    Ok(())
 }
 
 /// Writes one value per line.
