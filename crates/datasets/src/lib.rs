@@ -47,6 +47,7 @@
 
 pub mod dataset;
 pub mod diagnosis;
+pub mod en50318;
 mod error;
 pub mod line;
 pub mod output;

@@ -46,7 +46,6 @@
 
 #![warn(missing_docs)]
 
-pub mod en50318;
 mod error;
 pub mod influence;
 pub mod motion;

@@ -3,11 +3,12 @@
 
 use std::time::Instant;
 
-use panhead_interaction_solver::en50318::{self, Case};
+use panhead_datasets::en50318::{self, Case};
+use panhead_datasets::{Line, LineConfig};
 use panhead_interaction_solver::{
     IntegrationParameters, LineGeometry, PantographRun, RunSpec, Simulation, SpeedProfile, LANES,
 };
-use panhead_ocl_model::{Catenary, CatenaryConfig};
+
 use panhead_pantograph::{FlexibleConfig, FlexiblePantograph};
 use serde::Serialize;
 
@@ -89,13 +90,14 @@ pub fn peak_rss_mb() -> f64 {
 /// [`LANES`] such runs (speeds 296–304 km/h) sharing the factorization, and prints µs per
 /// step, real-time factors and peak memory.
 pub fn run_bench(json: bool, out: &mut Out) -> Result<bool, CliError> {
-    let mut config = CatenaryConfig::default();
-    config.geometry.spans = 14;
-    let cat = Catenary::new(&config)?;
+    // The paper's line as the datasets stage builds it (no installation randomness).
+    let line = Line::new(&LineConfig::default())?;
+    let cat = line.catenary();
+    let length = line.supports()[line.supports().len() - 1];
     let panto = FlexiblePantograph::new(&FlexibleConfig::default())?;
     let params = IntegrationParameters::default();
-    let sim = Simulation::new(&cat, params)?;
-    let start = 5.0;
+    let sim = Simulation::new(cat, params)?;
+    let start = line.run_start();
     let lateral = |x: f64| 0.2 * (std::f64::consts::PI * x / 55.0).cos();
     let spec = |speed: f64| RunSpec {
         pantographs: vec![PantographRun {
@@ -107,7 +109,7 @@ pub fn run_bench(json: bool, out: &mut Out) -> Result<bool, CliError> {
             lateral: &lateral,
             wear: &|_| 0.0,
         },
-        duration: (770.0 - 2.0 * start) / (speed / 3.6) * 0.99,
+        duration: (length - 2.0 * start) / (speed / 3.6) * 0.99,
     };
     let one = spec(300.0);
     let t0 = Instant::now();

@@ -25,10 +25,11 @@ use panhead_pantograph::{
     ContactPoint, LumpedConfig, LumpedPantograph, Pantograph, PantographError, Sensor,
 };
 
-use crate::{
-    IntegrationParameters, LineGeometry, PantographRun, RunOutput, Simulation, SolverError,
-    SpeedProfile,
+use panhead_interaction_solver::{
+    IntegrationParameters, LineGeometry, PantographRun, RunOutput, Simulation, SpeedProfile,
 };
+
+use crate::error::DatasetError;
 
 /// The reference case's layout (the parameter sheet leaves these open).
 #[derive(Debug, Clone, PartialEq)]
@@ -258,17 +259,17 @@ pub fn statistics(out: &RunOutput, pantograph: usize, section: (f64, f64), span:
 }
 
 /// Runs the case at one speed and returns its 16 checks (leading, then trailing).
-pub fn run_speed(case: &Case, speed_kmh: f64) -> Result<Vec<Check>, SolverError> {
+pub fn run_speed(case: &Case, speed_kmh: f64) -> Result<Vec<Check>, DatasetError> {
     run_speeds(case, &[speed_kmh])
 }
 
 /// Runs both speeds (275 and 320 km/h) and returns the 32 checks.
-pub fn run_all(case: &Case) -> Result<Vec<Check>, SolverError> {
+pub fn run_all(case: &Case) -> Result<Vec<Check>, DatasetError> {
     run_speeds(case, &[275.0, 320.0])
 }
 
 /// One catenary, pantograph and factorization for every speed.
-fn run_speeds(case: &Case, speeds: &[f64]) -> Result<Vec<Check>, SolverError> {
+fn run_speeds(case: &Case, speeds: &[f64]) -> Result<Vec<Check>, DatasetError> {
     let cat = Catenary::new(&case.catenary)?;
     let panto = LumpedPantograph::new(&case.pantograph)?;
     let sim = Simulation::new(&cat, case.params)?;
@@ -286,7 +287,7 @@ fn simulate(
     case: &Case,
     speed_kmh: f64,
     extra: [f64; 2],
-) -> Result<RunOutput, SolverError> {
+) -> Result<RunOutput, DatasetError> {
     let lead = Shifted {
         inner: panto,
         extra: extra[0],
@@ -308,7 +309,7 @@ fn simulate(
         },
     ];
     let duration = (case.section.1 + 10.0 - case.start) / (speed_kmh / 3.6);
-    sim.run(&runs, &LineGeometry::straight(), duration)
+    Ok(sim.run(&runs, &LineGeometry::straight(), duration)?)
 }
 
 fn run_on(
@@ -316,7 +317,7 @@ fn run_on(
     panto: &(dyn Pantograph + Sync),
     case: &Case,
     speed_kmh: f64,
-) -> Result<Vec<Check>, SolverError> {
+) -> Result<Vec<Check>, DatasetError> {
     let span = case.catenary.geometry.span_length;
     let mut out = simulate(sim, panto, case, speed_kmh, [0.0; 2])?;
     if case.calibrate_working_height {

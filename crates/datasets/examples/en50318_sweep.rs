@@ -1,11 +1,11 @@
 //! Sensitivity of the EN 50318 dynamic validation to the open parameters.
 //!
-//! `cargo run --release -p panhead-interaction-solver --example en50318_sweep -- c1 c2 c3 alpha beta [spans [steady_arm_mass [spacing [steady_arm_stiffness [section_start
+//! `cargo run --release -p panhead-datasets --example en50318_sweep -- c1 c2 c3 alpha beta [spans [steady_arm_mass [spacing [steady_arm_stiffness [section_start
 //! [dropper_ea]]]]]]]` (the section is two spans from `section_start`, m; `dropper_ea` in N)
 //! prints how many of the 32 values fall in range, the ones that do not, and the three
 //! values closest to a bound (margin as a share of the range's width).
 
-use panhead_interaction_solver::en50318::*;
+use panhead_datasets::en50318::*;
 fn main() {
     let a: Vec<f64> = std::env::args()
         .skip(1)

@@ -1,6 +1,6 @@
 //! The EN 50318:2018 dynamic case (paper Table 7): all 32 values in their ranges.
 
-use panhead_interaction_solver::en50318::{run_all, Case};
+use panhead_datasets::en50318::{run_all, Case};
 
 #[test]
 fn en50318_values_are_in_range() {
