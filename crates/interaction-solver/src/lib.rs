@@ -66,5 +66,5 @@ pub use output::{
 };
 pub use params::IntegrationParameters;
 pub use setup::{LineGeometry, PantographRun};
-pub use solver::{RunSpec, Simulation, LANES};
+pub use solver::{RunSpec, Simulation, Stepper, LANES};
 pub use structure::{Structure, TensionOnly};

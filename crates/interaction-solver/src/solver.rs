@@ -174,295 +174,17 @@ impl<'s> Simulation<'s> {
         &self,
         specs: &[RunSpec<'_>],
     ) -> Result<Vec<RunOutput>, SolverError> {
-        let p = self.params;
-        let (a0, a1, a2) = p.newmark();
-        let dt = p.dt;
-        let n = self.structure.dofs();
-        let mut lanes = Vec::with_capacity(specs.len());
-        for spec in specs {
-            lanes.push(self.lane(spec, a0, a1)?);
-        }
-        let steps = lanes.iter().map(|l| l.steps).max().unwrap_or(0);
-        let mut q = vec![[0.0; B]; n];
-        let mut s = vec![[0.0; B]; n];
-        let mut pm = vec![[0.0; B]; n];
-        // s' = K·q − f_const. A run starts at rest in the static equilibrium of its initial
-        // forces f_0 (K·q_0 = f_const + f_0, solved by the setup), so s' is formed from f_0
-        // itself: that leaves out the solve's rounding residue, which would otherwise keep
-        // the whole line from being at rest.
-        for (l, lane) in lanes.iter_mut().enumerate() {
-            let q0 = std::mem::take(&mut lane.q0);
-            for i in 0..n {
-                q[i][l] = q0[i];
-            }
-            for &(d, f) in &lane.f_prev {
-                s[d][l] += DenseStep::scaled_stiffness_term(f);
-            }
-        }
-        // Rows outside `moving` are at rest in every lane (ŝ = p̂ = 0); a step's solve
-        // reaches `reach` rows beyond its right-hand side (where K_int⁻¹'s columns fall
-        // below the influence tolerance), and `touched` holds the rows of the increment
-        // that may be nonzero.
-        let rest = p.rest_tolerance;
-        let reach = self.influence.half_width().max(self.dense.pad());
-        let mut moving = lanes
-            .iter()
-            .flat_map(|lane| lane.f_prev.iter().map(|&(d, _)| d))
-            .fold(0..0, |r, d| cover(r, d..d + 1));
-        let mut touched = 0..0;
-        // The increment, padded at both ends for the band kernels: row i at i + pad.
-        let pad = self.dense.pad();
-        let mut delta = vec![[0.0; B]; self.dense.padded_len()];
-        let observed = self.structure.observed();
-        let mut energy = p.record_energy.then(|| Energy::<B>::new(n));
-        let mut sparse: Vec<(usize, [f64; B])> = Vec::new();
-        let mut correction: Vec<f64> = Vec::new();
-        let mut elong: Vec<[f64; B]> = Vec::with_capacity(self.droppers.len());
-        let mut elong_lane: Vec<f64> = Vec::with_capacity(self.droppers.len());
-        // A dropper's force is k·e + β·k·ė, its share of the Rayleigh damping included. It
-        // carries tension only: it is slack when that force would be compressive, and a
-        // slack dropper's balancing force cancels all of it, so it carries nothing. With the
-        // trapezoidal rule ė_{n+1} = (2/Δt)·(e_{n+1} − e_n) − ė_n, the force at the end of
-        // the step is k'·e_{n+1} + g, k' = k + (2/Δt)·β·k, g = −β·k·((2/Δt)·e_n + ė_n):
-        // e_n and ė_n of every dropper are carried for every lane.
-        let two_dt = 0.5 * a2;
-        let dropper_elong = |q: &[[f64; B]], d: &TensionOnly| -> [f64; B] {
-            std::array::from_fn(|l| q[d.top][l] - q[d.bottom][l] - d.length)
-        };
-        let mut e_prev: Vec<[f64; B]> =
-            self.droppers.iter().map(|d| dropper_elong(&q, d)).collect();
-        let mut e_rate: Vec<[f64; B]> = vec![[0.0; B]; self.droppers.len()];
-        let mut offset_lane: Vec<f64> = Vec::with_capacity(self.droppers.len());
-        for step in 0..steps {
-            let t = (step + 1) as f64 * dt;
-            // Trial right-hand sides 2·f_const + f_n − 2·s_n + (4/Δt)·p_n, formed row by row
-            // inside the forward pass; a finished lane's state is zeroed, so that it gets
-            // zero and stands still.
-            for (l, lane) in lanes.iter().enumerate() {
-                if step == lane.steps {
-                    for (si, pi) in s.iter_mut().zip(pm.iter_mut()) {
-                        si[l] = 0.0;
-                        pi[l] = 0.0;
-                    }
-                }
-            }
-            let mut contacts = Vec::with_capacity(lanes.len());
-            for (l, lane) in lanes.iter().enumerate() {
-                if step >= lane.steps {
-                    contacts.push(Vec::new());
-                    continue;
-                }
-                contacts.push(lane.contacts(self.structure, &specs[l], t)?);
-            }
-            // The known forces f_n enter the forward pass at their rows.
-            merge_sparse(
-                &mut sparse,
-                lanes
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, lane)| step < lane.steps)
-                    .flat_map(|(l, lane)| lane.f_prev.iter().map(move |&(d, f)| (d, l, f))),
-            );
-            // The solve covers the moving rows and the known forces, plus its reach.
-            let loaded = sparse
-                .iter()
-                .fold(moving.clone(), |m, &(r, _)| cover(m, r..r + 1));
-            let solve = if loaded.is_empty() {
-                0..0
-            } else {
-                loaded.start.saturating_sub(reach)..(loaded.end + reach).min(n)
-            };
-            // The rows the last step touched and this one does not solve are cleared.
-            let keep_start = solve.start.clamp(touched.start, touched.end);
-            let keep_end = solve.end.clamp(keep_start, touched.end);
-            for r in (touched.start..keep_start).chain(keep_end..touched.end) {
-                delta[r + pad] = [0.0; B];
-            }
-            touched = solve.clone();
-            self.dense
-                .forward(&mut delta, &s, &pm, &sparse, solve.clone());
-            self.dense.backward(&mut delta, solve);
-            // Every dropper's known elongation e_n + δ_kn[top] − δ_kn[bottom], all lanes at
-            // once (a row holds them all).
-            elong.clear();
-            elong.extend(self.droppers.iter().zip(&e_prev).map(|(d, e0)| {
-                let (dt_, db) = (&delta[d.top + pad], &delta[d.bottom + pad]);
-                std::array::from_fn::<f64, B, _>(|l| e0[l] + (dt_[l] - db[l]))
-            }));
-            for (l, lane) in lanes.iter_mut().enumerate() {
-                if step >= lane.steps {
-                    continue;
-                }
-                let cs = &contacts[l];
-                for (_, _, c) in cs {
-                    for &d in &c.dofs {
-                        self.influence.ensure(&self.factor, d);
-                    }
-                }
-                let trials: Vec<DVector<f64>> = lane
-                    .setups
-                    .iter()
-                    .zip(&lane.pstate)
-                    .zip(&specs[l].pantographs)
-                    .map(|((ps, st), pr)| {
-                        let r = ps.static_force_at(pr.model, t)?.as_ref()
-                            + &ps.mass * (&st.q * a0 + &st.v * a2 + &st.a)
-                            + &ps.damping * (&st.q * a1 + &st.v);
-                        Ok(&st.kint_inv * r)
-                    })
-                    .collect::<Result<_, SolverError>>()?;
-                if lane.active.len() != cs.len() {
-                    lane.active = vec![true; cs.len()];
-                }
-                // The known state as the active set needs it: without the response to the
-                // slack-at-rest forces `phi`, which the dense state already holds (the
-                // active set adds every dropper's whole force).
-                let phi_cols = &lane.phi_cols;
-                let qkn = |i: usize| q[i][l] + delta[i + pad][l] - self.phi_response(phi_cols, i);
-                elong_lane.clear();
-                elong_lane.extend(elong.iter().zip(&lane.phi_elong).map(|(e, c)| e[l] - c));
-                // Each dropper's g for this lane and step.
-                offset_lane.clear();
-                offset_lane.extend(
-                    self.dropper_damping
-                        .iter()
-                        .enumerate()
-                        .map(|(d, c)| -c * two_dt.mul_add(e_prev[d][l], e_rate[d][l])),
-                );
-                let forces = self.active_set(
-                    step,
-                    cs,
-                    &qkn,
-                    &elong_lane,
-                    &offset_lane,
-                    &trials,
-                    &lane.pstate,
-                    &mut lane.active,
-                    &mut lane.slack,
-                    &mut lane.out.slack_events,
-                )?;
-                lane.out.stats.iterations += forces.iterations;
-                lane.out.stats.max_iterations =
-                    lane.out.stats.max_iterations.max(forces.iterations);
-                // The forces found enter the right-hand side and the increment.
-                lane.f_old = std::mem::take(&mut lane.f_prev);
-                for (ci, (_, _, c)) in cs.iter().enumerate() {
-                    let f = forces.contact[ci];
-                    if f != 0.0 {
-                        for (&dof, &w) in c.dofs.iter().zip(&c.weights) {
-                            lane.f_prev.push((dof, f * w));
-                        }
-                    }
-                }
-                // A dropper's force enters as its deviation from the force it had slack at
-                // rest (`phi`): far from the pantograph that is zero, and its rows stay at
-                // rest instead of keeping the whole line in the solve.
-                let (phi, f_prev) = (&lane.phi, &mut lane.f_prev);
-                let mut push_dropper = |di: usize, f: f64| {
-                    let dev = f - phi[di];
-                    if dev.abs() > PHI_ROUNDING * phi[di].abs().max(1.0) {
-                        let d = &self.droppers[di];
-                        f_prev.push((d.top, dev));
-                        f_prev.push((d.bottom, -dev));
-                    }
-                };
-                for &(di, f) in &forces.dropper {
-                    push_dropper(di, f);
-                }
-                for &di in &lane.phi_droppers {
-                    if forces.dropper.binary_search_by_key(&di, |e| e.0).is_err() {
-                        push_dropper(di, 0.0);
-                    }
-                }
-                // Σ f·u* gathered over the union of the columns' windows first (unit
-                // stride), then added to the lane once.
-                let (lo, hi) = self.influence.span(lane.f_prev.iter().map(|&(d, _)| d));
-                if lo < hi {
-                    correction.clear();
-                    correction.resize(hi - lo, 0.0);
-                    for &(dof, f) in &lane.f_prev {
-                        let col = self.influence.column(dof);
-                        let at = &mut correction[col.start - lo..col.start - lo + col.values.len()];
-                        for (c, v) in at.iter_mut().zip(&col.values) {
-                            *c = f.mul_add(*v, *c);
-                        }
-                    }
-                    for (d, c) in delta[lo + pad..hi + pad].iter_mut().zip(&correction) {
-                        d[l] += c;
-                    }
-                    touched = cover(touched, lo..hi);
-                }
-                // Pantographs.
-                for (k, st) in lane.pstate.iter_mut().enumerate() {
-                    let mut qn = trials[k].clone();
-                    for (ci, (_, _, c)) in cs.iter().enumerate() {
-                        if c.panto == k && forces.contact[ci] != 0.0 {
-                            qn -= &st.kint_inv * &c.np * forces.contact[ci];
-                        }
-                    }
-                    let an = (&qn - &st.q) * a0 - &st.v * a2 - &st.a;
-                    st.v += (&st.a + &an) * (0.5 * dt);
-                    st.a = an;
-                    st.q = qn;
-                }
-                lane.forces = forces.contact;
-            }
-            // One pass: M·δ by rows, K·δ = (K_int·δ − A·M·δ)/B with K_int·δ the full
-            // right-hand side (its dense part formed again from the old s' and p), then
-            // q += δ, s' += K·δ, p = (2/Δt)·M·δ − p (held scaled, see `step`); the sparse
-            // forces' share of K·δ, (f_n + f_{n+1})/B, is added at their rows.
-            self.dense
-                .update(&delta, &mut q, &mut s, &mut pm, touched.clone());
-            for lane in lanes.iter_mut().filter(|lane| step < lane.steps) {
-                lane.out.stats.rows_updated += touched.len();
-            }
-            for (l, lane) in lanes.iter().enumerate() {
-                if step < lane.steps {
-                    for &(d, f) in lane.f_prev.iter().chain(&lane.f_old) {
-                        s[d][l] += self.dense.force_share(f);
-                    }
-                }
-            }
-            moving = at_rest_trimmed(&mut s, &mut pm, touched.clone(), rest);
-            for (d, dr) in self.droppers.iter().enumerate() {
-                let e1 = dropper_elong(&q, dr);
-                for l in 0..B {
-                    e_rate[d][l] = two_dt.mul_add(e1[l] - e_prev[d][l], -e_rate[d][l]);
-                }
-                e_prev[d] = e1;
-            }
-            if let Some(e) = energy.as_mut() {
-                e.step(
-                    &delta[pad..pad + n],
-                    &q,
-                    &self.f_const,
-                    self.structure,
-                    &self.droppers,
-                    a1,
-                    &mut lanes,
-                    step,
-                );
-            }
-            for (l, lane) in lanes.iter_mut().enumerate() {
-                if step < lane.steps {
-                    lane.record(
-                        &specs[l],
-                        &contacts[l],
-                        |i| q[i][l],
-                        &self.q_static,
-                        &observed,
-                        t,
-                    )?;
-                }
-            }
-        }
-        Ok(lanes
-            .into_iter()
-            .map(|mut l| {
-                l.out.stats.columns = self.influence.len();
-                l.out
-            })
-            .collect())
+        let mut batch = Batch::<B>::new(self, specs)?;
+        while batch.step()? {}
+        Ok(batch.finish())
+    }
+
+    /// Starts `spec` to be advanced step by step ([`Stepper`]): the same run as
+    /// [`Self::run`] gives, sample for sample.
+    pub fn start<'r>(&'r self, spec: &'r RunSpec<'r>) -> Result<Stepper<'r>, SolverError> {
+        Ok(Stepper {
+            batch: Batch::new(self, std::slice::from_ref(spec))?,
+        })
     }
 
     /// Places a run's pantographs and prepares its state and outputs.
@@ -878,6 +600,477 @@ pub struct RunSpec<'a> {
     pub geometry: LineGeometry<'a>,
     /// Duration (s).
     pub duration: f64,
+}
+
+/// A run advanced step by step, from [`Simulation::start`]: for streaming samples
+/// (hardware in the loop, long lines) instead of waiting for the whole trace.
+///
+/// ```
+/// use panhead_interaction_solver::{IntegrationParameters, LineGeometry, PantographRun, RunSpec, Simulation};
+/// use panhead_ocl_model::{Catenary, CatenaryConfig};
+/// use panhead_pantograph::{LumpedConfig, LumpedPantograph};
+///
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let mut config = CatenaryConfig::default();
+/// config.geometry.spans = 2;
+/// let cat = Catenary::new(&config)?;
+/// let panto = LumpedPantograph::new(&LumpedConfig::default())?;
+/// let sim = Simulation::new(&cat, IntegrationParameters::default())?;
+/// let spec = RunSpec {
+///     pantographs: vec![PantographRun::constant(&panto, 10.0, 150.0)],
+///     geometry: LineGeometry::straight(),
+///     duration: 0.1,
+/// };
+/// let mut run = sim.start(&spec)?;
+/// while run.step()? {
+///     let f = run.contact_forces()[0];
+///     assert!(f >= 0.0);
+/// }
+/// assert_eq!(run.finish().contacts[0].force.len(), 400);
+/// # Ok(())
+/// # }
+/// ```
+pub struct Stepper<'r> {
+    batch: Batch<'r, 1>,
+}
+
+impl Stepper<'_> {
+    /// Advances one time step; `false`, doing nothing, once the run's duration is reached.
+    pub fn step(&mut self) -> Result<bool, SolverError> {
+        self.batch.step()
+    }
+
+    /// Time reached (s).
+    pub fn time(&self) -> f64 {
+        self.batch.step as f64 * self.batch.dt
+    }
+
+    /// Steps of the whole run.
+    pub fn steps(&self) -> usize {
+        self.batch.steps
+    }
+
+    /// Each contact's force at the latest step (N), in the run's contact order.
+    pub fn contact_forces(&self) -> &[f64] {
+        &self.batch.lanes[0].forces
+    }
+
+    /// The traces recorded so far.
+    pub fn output(&self) -> &RunOutput {
+        &self.batch.lanes[0].out
+    }
+
+    /// Ends the run (wherever it stands) and returns its traces.
+    pub fn finish(self) -> RunOutput {
+        self.batch.finish().pop().expect("one lane")
+    }
+}
+
+/// Up to `B` runs advancing together: the catenary's state of every lane (`q`, `ŝ`, `p̂`
+/// as rows of `B`), the buffers of the passes, and each run's [`Lane`].
+struct Batch<'r, const B: usize> {
+    sim: &'r Simulation<'r>,
+    specs: &'r [RunSpec<'r>],
+    a0: f64,
+    a1: f64,
+    a2: f64,
+    dt: f64,
+    n: usize,
+    pad: usize,
+    reach: usize,
+    rest: f64,
+    two_dt: f64,
+    lanes: Vec<Lane>,
+    /// Steps of the longest run, and the steps done.
+    steps: usize,
+    step: usize,
+    q: Vec<[f64; B]>,
+    s: Vec<[f64; B]>,
+    pm: Vec<[f64; B]>,
+    moving: Range<usize>,
+    touched: Range<usize>,
+    delta: Vec<[f64; B]>,
+    observed: Vec<(f64, usize)>,
+    energy: Option<Energy<B>>,
+    sparse: Vec<(usize, [f64; B])>,
+    correction: Vec<f64>,
+    elong: Vec<[f64; B]>,
+    elong_lane: Vec<f64>,
+    e_prev: Vec<[f64; B]>,
+    e_rate: Vec<[f64; B]>,
+    offset_lane: Vec<f64>,
+}
+
+/// Every lane's elongation of dropper `d`.
+fn dropper_elong<const B: usize>(q: &[[f64; B]], d: &TensionOnly) -> [f64; B] {
+    std::array::from_fn(|l| q[d.top][l] - q[d.bottom][l] - d.length)
+}
+
+impl<'r, const B: usize> Batch<'r, B> {
+    /// Places every run's pantographs and sets the lanes' initial state.
+    fn new(sim: &'r Simulation<'r>, specs: &'r [RunSpec<'r>]) -> Result<Self, SolverError> {
+        let p = sim.params;
+        let (a0, a1, a2) = p.newmark();
+        let dt = p.dt;
+        let n = sim.structure.dofs();
+        let mut lanes = Vec::with_capacity(specs.len());
+        for spec in specs {
+            lanes.push(sim.lane(spec, a0, a1)?);
+        }
+        let steps = lanes.iter().map(|l| l.steps).max().unwrap_or(0);
+        let mut q = vec![[0.0; B]; n];
+        let mut s = vec![[0.0; B]; n];
+        let pm = vec![[0.0; B]; n];
+        // s' = K·q − f_const. A run starts at rest in the static equilibrium of its initial
+        // forces f_0 (K·q_0 = f_const + f_0, solved by the setup), so s' is formed from f_0
+        // itself: that leaves out the solve's rounding residue, which would otherwise keep
+        // the whole line from being at rest.
+        for (l, lane) in lanes.iter_mut().enumerate() {
+            let q0 = std::mem::take(&mut lane.q0);
+            for i in 0..n {
+                q[i][l] = q0[i];
+            }
+            for &(d, f) in &lane.f_prev {
+                s[d][l] += DenseStep::scaled_stiffness_term(f);
+            }
+        }
+        // Rows outside `moving` are at rest in every lane (ŝ = p̂ = 0); a step's solve
+        // reaches `reach` rows beyond its right-hand side (where K_int⁻¹'s columns fall
+        // below the influence tolerance), and `touched` holds the rows of the increment
+        // that may be nonzero.
+        let rest = p.rest_tolerance;
+        let reach = sim.influence.half_width().max(sim.dense.pad());
+        let moving = lanes
+            .iter()
+            .flat_map(|lane| lane.f_prev.iter().map(|&(d, _)| d))
+            .fold(0..0, |r, d| cover(r, d..d + 1));
+        let touched = 0..0;
+        // The increment, padded at both ends for the band kernels: row i at i + pad.
+        let pad = sim.dense.pad();
+        let delta = vec![[0.0; B]; sim.dense.padded_len()];
+        let observed = sim.structure.observed();
+        let energy = p.record_energy.then(|| Energy::<B>::new(n));
+        let sparse: Vec<(usize, [f64; B])> = Vec::new();
+        let correction: Vec<f64> = Vec::new();
+        let elong: Vec<[f64; B]> = Vec::with_capacity(sim.droppers.len());
+        let elong_lane: Vec<f64> = Vec::with_capacity(sim.droppers.len());
+        // A dropper's force is k·e + β·k·ė, its share of the Rayleigh damping included. It
+        // carries tension only: it is slack when that force would be compressive, and a
+        // slack dropper's balancing force cancels all of it, so it carries nothing. With the
+        // trapezoidal rule ė_{n+1} = (2/Δt)·(e_{n+1} − e_n) − ė_n, the force at the end of
+        // the step is k'·e_{n+1} + g, k' = k + (2/Δt)·β·k, g = −β·k·((2/Δt)·e_n + ė_n):
+        // e_n and ė_n of every dropper are carried for every lane.
+        let two_dt = 0.5 * a2;
+        let e_prev: Vec<[f64; B]> = sim.droppers.iter().map(|d| dropper_elong(&q, d)).collect();
+        let e_rate: Vec<[f64; B]> = vec![[0.0; B]; sim.droppers.len()];
+        let offset_lane: Vec<f64> = Vec::with_capacity(sim.droppers.len());
+        Ok(Self {
+            sim,
+            specs,
+            a0,
+            a1,
+            a2,
+            dt,
+            n,
+            pad,
+            reach,
+            rest,
+            two_dt,
+            lanes,
+            steps,
+            step: 0,
+            q,
+            s,
+            pm,
+            moving,
+            touched,
+            delta,
+            observed,
+            energy,
+            sparse,
+            correction,
+            elong,
+            elong_lane,
+            e_prev,
+            e_rate,
+            offset_lane,
+        })
+    }
+
+    /// One time step of every lane still running; `false`, doing nothing, once every
+    /// lane is done.
+    fn step(&mut self) -> Result<bool, SolverError> {
+        if self.step >= self.steps {
+            return Ok(false);
+        }
+        let step = self.step;
+        let Self {
+            sim,
+            specs,
+            lanes,
+            q,
+            s,
+            pm,
+            moving,
+            touched,
+            delta,
+            observed,
+            energy,
+            sparse,
+            correction,
+            elong,
+            elong_lane,
+            e_prev,
+            e_rate,
+            offset_lane,
+            ..
+        } = self;
+        let (sim, specs) = (*sim, *specs);
+        // Slices, not references to the vectors: one indirection less in the per-lane work.
+        let (q, s, pm, delta) = (
+            q.as_mut_slice(),
+            s.as_mut_slice(),
+            pm.as_mut_slice(),
+            delta.as_mut_slice(),
+        );
+        let (elong, e_prev, e_rate) = (elong, e_prev.as_mut_slice(), e_rate.as_mut_slice());
+        let lanes = lanes.as_mut_slice();
+        let observed = observed.as_slice();
+        let (a0, a1, a2, dt, n) = (self.a0, self.a1, self.a2, self.dt, self.n);
+        let (pad, reach, rest, two_dt) = (self.pad, self.reach, self.rest, self.two_dt);
+        let t = (step + 1) as f64 * dt;
+        // Trial right-hand sides 2·f_const + f_n − 2·s_n + (4/Δt)·p_n, formed row by row
+        // inside the forward pass; a finished lane's state is zeroed, so that it gets
+        // zero and stands still.
+        for (l, lane) in lanes.iter().enumerate() {
+            if step == lane.steps {
+                for (si, pi) in s.iter_mut().zip(pm.iter_mut()) {
+                    si[l] = 0.0;
+                    pi[l] = 0.0;
+                }
+            }
+        }
+        let mut contacts = Vec::with_capacity(lanes.len());
+        for (l, lane) in lanes.iter().enumerate() {
+            if step >= lane.steps {
+                contacts.push(Vec::new());
+                continue;
+            }
+            contacts.push(lane.contacts(sim.structure, &specs[l], t)?);
+        }
+        // The known forces f_n enter the forward pass at their rows.
+        merge_sparse(
+            sparse,
+            lanes
+                .iter()
+                .enumerate()
+                .filter(|(_, lane)| step < lane.steps)
+                .flat_map(|(l, lane)| lane.f_prev.iter().map(move |&(d, f)| (d, l, f))),
+        );
+        // The solve covers the moving rows and the known forces, plus its reach.
+        let loaded = sparse
+            .iter()
+            .fold(moving.clone(), |m, &(r, _)| cover(m, r..r + 1));
+        let solve = if loaded.is_empty() {
+            0..0
+        } else {
+            loaded.start.saturating_sub(reach)..(loaded.end + reach).min(n)
+        };
+        // The rows the last step touched and this one does not solve are cleared.
+        let keep_start = solve.start.clamp(touched.start, touched.end);
+        let keep_end = solve.end.clamp(keep_start, touched.end);
+        for r in (touched.start..keep_start).chain(keep_end..touched.end) {
+            delta[r + pad] = [0.0; B];
+        }
+        *touched = solve.clone();
+        sim.dense.forward(delta, s, pm, sparse, solve.clone());
+        sim.dense.backward(delta, solve);
+        // Every dropper's known elongation e_n + δ_kn[top] − δ_kn[bottom], all lanes at
+        // once (a row holds them all).
+        elong.clear();
+        elong.extend(sim.droppers.iter().zip(e_prev.iter()).map(|(d, e0)| {
+            let (dt_, db) = (&delta[d.top + pad], &delta[d.bottom + pad]);
+            std::array::from_fn::<f64, B, _>(|l| e0[l] + (dt_[l] - db[l]))
+        }));
+        for (l, lane) in lanes.iter_mut().enumerate() {
+            if step >= lane.steps {
+                continue;
+            }
+            let cs = &contacts[l];
+            for (_, _, c) in cs {
+                for &d in &c.dofs {
+                    sim.influence.ensure(&sim.factor, d);
+                }
+            }
+            let trials: Vec<DVector<f64>> = lane
+                .setups
+                .iter()
+                .zip(&lane.pstate)
+                .zip(&specs[l].pantographs)
+                .map(|((ps, st), pr)| {
+                    let r = ps.static_force_at(pr.model, t)?.as_ref()
+                        + &ps.mass * (&st.q * a0 + &st.v * a2 + &st.a)
+                        + &ps.damping * (&st.q * a1 + &st.v);
+                    Ok(&st.kint_inv * r)
+                })
+                .collect::<Result<_, SolverError>>()?;
+            if lane.active.len() != cs.len() {
+                lane.active = vec![true; cs.len()];
+            }
+            // The known state as the active set needs it: without the response to the
+            // slack-at-rest forces `phi`, which the dense state already holds (the
+            // active set adds every dropper's whole force).
+            let phi_cols = &lane.phi_cols;
+            let qkn = |i: usize| q[i][l] + delta[i + pad][l] - sim.phi_response(phi_cols, i);
+            elong_lane.clear();
+            elong_lane.extend(elong.iter().zip(&lane.phi_elong).map(|(e, c)| e[l] - c));
+            // Each dropper's g for this lane and step.
+            offset_lane.clear();
+            offset_lane.extend(
+                sim.dropper_damping
+                    .iter()
+                    .enumerate()
+                    .map(|(d, c)| -c * two_dt.mul_add(e_prev[d][l], e_rate[d][l])),
+            );
+            let forces = sim.active_set(
+                step,
+                cs,
+                &qkn,
+                elong_lane,
+                offset_lane,
+                &trials,
+                &lane.pstate,
+                &mut lane.active,
+                &mut lane.slack,
+                &mut lane.out.slack_events,
+            )?;
+            lane.out.stats.iterations += forces.iterations;
+            lane.out.stats.max_iterations = lane.out.stats.max_iterations.max(forces.iterations);
+            // The forces found enter the right-hand side and the increment.
+            lane.f_old = std::mem::take(&mut lane.f_prev);
+            for (ci, (_, _, c)) in cs.iter().enumerate() {
+                let f = forces.contact[ci];
+                if f != 0.0 {
+                    for (&dof, &w) in c.dofs.iter().zip(&c.weights) {
+                        lane.f_prev.push((dof, f * w));
+                    }
+                }
+            }
+            // A dropper's force enters as its deviation from the force it had slack at
+            // rest (`phi`): far from the pantograph that is zero, and its rows stay at
+            // rest instead of keeping the whole line in the solve.
+            let (phi, f_prev) = (&lane.phi, &mut lane.f_prev);
+            let mut push_dropper = |di: usize, f: f64| {
+                let dev = f - phi[di];
+                if dev.abs() > PHI_ROUNDING * phi[di].abs().max(1.0) {
+                    let d = &sim.droppers[di];
+                    f_prev.push((d.top, dev));
+                    f_prev.push((d.bottom, -dev));
+                }
+            };
+            for &(di, f) in &forces.dropper {
+                push_dropper(di, f);
+            }
+            for &di in &lane.phi_droppers {
+                if forces.dropper.binary_search_by_key(&di, |e| e.0).is_err() {
+                    push_dropper(di, 0.0);
+                }
+            }
+            // Σ f·u* gathered over the union of the columns' windows first (unit
+            // stride), then added to the lane once.
+            let (lo, hi) = sim.influence.span(lane.f_prev.iter().map(|&(d, _)| d));
+            if lo < hi {
+                correction.clear();
+                correction.resize(hi - lo, 0.0);
+                for &(dof, f) in &lane.f_prev {
+                    let col = sim.influence.column(dof);
+                    let at = &mut correction[col.start - lo..col.start - lo + col.values.len()];
+                    for (c, v) in at.iter_mut().zip(&col.values) {
+                        *c = f.mul_add(*v, *c);
+                    }
+                }
+                for (d, c) in delta[lo + pad..hi + pad].iter_mut().zip(correction.iter()) {
+                    d[l] += c;
+                }
+                *touched = cover(touched.clone(), lo..hi);
+            }
+            // Pantographs.
+            for (k, st) in lane.pstate.iter_mut().enumerate() {
+                let mut qn = trials[k].clone();
+                for (ci, (_, _, c)) in cs.iter().enumerate() {
+                    if c.panto == k && forces.contact[ci] != 0.0 {
+                        qn -= &st.kint_inv * &c.np * forces.contact[ci];
+                    }
+                }
+                let an = (&qn - &st.q) * a0 - &st.v * a2 - &st.a;
+                st.v += (&st.a + &an) * (0.5 * dt);
+                st.a = an;
+                st.q = qn;
+            }
+            lane.forces = forces.contact;
+        }
+        // One pass: M·δ by rows, K·δ = (K_int·δ − A·M·δ)/B with K_int·δ the full
+        // right-hand side (its dense part formed again from the old s' and p), then
+        // q += δ, s' += K·δ, p = (2/Δt)·M·δ − p (held scaled, see `step`); the sparse
+        // forces' share of K·δ, (f_n + f_{n+1})/B, is added at their rows.
+        sim.dense.update(delta, q, s, pm, touched.clone());
+        for lane in lanes.iter_mut().filter(|lane| step < lane.steps) {
+            lane.out.stats.rows_updated += touched.len();
+        }
+        for (l, lane) in lanes.iter().enumerate() {
+            if step < lane.steps {
+                for &(d, f) in lane.f_prev.iter().chain(&lane.f_old) {
+                    s[d][l] += sim.dense.force_share(f);
+                }
+            }
+        }
+        *moving = at_rest_trimmed(s, pm, touched.clone(), rest);
+        for (d, dr) in sim.droppers.iter().enumerate() {
+            let e1 = dropper_elong(q, dr);
+            for l in 0..B {
+                e_rate[d][l] = two_dt.mul_add(e1[l] - e_prev[d][l], -e_rate[d][l]);
+            }
+            e_prev[d] = e1;
+        }
+        if let Some(e) = energy.as_mut() {
+            e.step(
+                &delta[pad..pad + n],
+                q,
+                &sim.f_const,
+                sim.structure,
+                &sim.droppers,
+                a1,
+                lanes,
+                step,
+            );
+        }
+        for (l, lane) in lanes.iter_mut().enumerate() {
+            if step < lane.steps {
+                lane.record(
+                    &specs[l],
+                    &contacts[l],
+                    |i| q[i][l],
+                    &sim.q_static,
+                    observed,
+                    t,
+                )?;
+            }
+        }
+        self.step += 1;
+        Ok(true)
+    }
+
+    /// The runs' traces.
+    fn finish(self) -> Vec<RunOutput> {
+        let columns = self.sim.influence.len();
+        self.lanes
+            .into_iter()
+            .map(|mut l| {
+                l.out.stats.columns = columns;
+                l.out
+            })
+            .collect()
+    }
 }
 
 /// The state of one run inside a batch (everything but the catenary vectors).

@@ -332,3 +332,46 @@ fn static_uplift_follows_the_speed() {
         "{varying} vs {constant} (uplift {f60} → {f250} N)"
     );
 }
+
+#[test]
+fn stepping_equals_a_whole_run() {
+    // A run advanced step by step gives exactly the whole run's samples, and it can be
+    // stopped early.
+    let cat = small_catenary(2);
+    let panto = LumpedPantograph::new(&LumpedConfig::default()).unwrap();
+    let sim = Simulation::new(&cat, IntegrationParameters::default()).unwrap();
+    let spec = panhead_interaction_solver::RunSpec {
+        pantographs: vec![PantographRun::constant(&panto, 20.0, 120.0)],
+        geometry: LineGeometry::straight(),
+        duration: 0.5,
+    };
+    let whole = sim
+        .run(&spec.pantographs, &spec.geometry, spec.duration)
+        .unwrap();
+    let mut run = sim.start(&spec).unwrap();
+    assert_eq!(run.steps(), 2000);
+    let mut forces = Vec::new();
+    while run.step().unwrap() {
+        forces.push(run.contact_forces()[0]);
+    }
+    assert!(!run.step().unwrap());
+    assert!((run.time() - 0.5).abs() < 1e-12);
+    assert_eq!(forces, whole.contacts[0].force);
+    assert_eq!(run.output().sensors[0].acceleration.len(), 2000);
+    let out = run.finish();
+    assert_eq!(out.contacts[0].force, whole.contacts[0].force);
+    for (a, b) in out.sensors.iter().zip(&whole.sensors) {
+        assert_eq!(a.acceleration, b.acceleration);
+        assert_eq!(a.x, b.x);
+    }
+    assert_eq!(out.stats.steps, whole.stats.steps);
+    assert_eq!(out.stats.rows_updated, whole.stats.rows_updated);
+    let mut early = sim.start(&spec).unwrap();
+    for _ in 0..10 {
+        early.step().unwrap();
+    }
+    assert_eq!(
+        early.finish().contacts[0].force,
+        whole.contacts[0].force[..10]
+    );
+}
