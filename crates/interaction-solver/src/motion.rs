@@ -67,12 +67,6 @@ impl SpeedProfile {
         }
     }
 
-    /// The constant speed (km/h) when the profile has one, `None` when it varies.
-    pub fn as_constant(&self) -> Option<f64> {
-        let first = self.points.first()?[1];
-        self.points.iter().all(|p| p[1] == first).then_some(first)
-    }
-
     /// The highest speed of the profile (km/h).
     pub fn max_speed_kmh(&self) -> f64 {
         self.points.iter().map(|p| p[1]).fold(0.0, f64::max)
