@@ -86,11 +86,6 @@ impl Influence {
         self.count.load(Ordering::Relaxed)
     }
 
-    /// Whether no column was computed yet.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
     /// Makes sure column `i` is present.
     pub fn ensure(&self, factor: &BandedCholesky, i: usize) {
         self.columns[i].get_or_init(|| {

@@ -47,7 +47,7 @@
 #![warn(missing_docs)]
 
 mod error;
-pub mod influence;
+mod influence;
 pub mod motion;
 pub mod output;
 pub mod params;

@@ -10,7 +10,7 @@
 //! and since `K_int = A·M + B·K` (Rayleigh damping), `K·δ = (K_int·δ − A·M·δ)/B`: one
 //! banded solve and one banded product per step. The unknown contact and slack forces
 //! enter `f_{n+1}` at a few DoFs, so `δ = δ_kn + Σ f·u*` with `u*` columns of `K_int⁻¹`
-//! ([`crate::influence`]); the forces come from a small system over the active contacts
+//! (the crate's `influence` module); the forces come from a small system over the active contacts
 //! and slack droppers, iterated until the active set is consistent.
 
 use std::ops::Range;
