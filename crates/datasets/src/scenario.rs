@@ -419,3 +419,91 @@ impl Scenario {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn speed_variations_follow_their_shapes() {
+        assert_eq!(SpeedVariation::None.profile(200.0, 770.0), None);
+        let ramp = SpeedVariation::Ramp { change: -0.2 }
+            .profile(200.0, 770.0)
+            .unwrap();
+        let want = [[0.0, 220.0], [770.0, 180.0]];
+        assert_eq!(ramp.points.len(), 2);
+        for (p, w) in ramp.points.iter().zip(want) {
+            assert!(
+                (p[0] - w[0]).abs() < 1e-12 && (p[1] - w[1]).abs() < 1e-9,
+                "{p:?}"
+            );
+        }
+        let sine = SpeedVariation::Sine {
+            amplitude: 0.1,
+            wavelength_m: 220.0,
+        }
+        .profile(100.0, 770.0)
+        .unwrap();
+        // 16 knots a wavelength over the line, the crest a quarter wavelength in.
+        assert_eq!(sine.points.len(), 57);
+        assert!((sine.points[4][0] - 55.0).abs() < 1e-12);
+        assert!((sine.points[4][1] - 110.0).abs() < 1e-9);
+        assert!(sine.points.last().unwrap()[0] >= 770.0);
+        sine.validate("speed").unwrap();
+        for (bad, field) in [
+            (
+                SpeedVariation::Ramp { change: 2.0 },
+                "speed_variation.change",
+            ),
+            (
+                SpeedVariation::Sine {
+                    amplitude: 1.0,
+                    wavelength_m: 100.0,
+                },
+                "speed_variation.amplitude",
+            ),
+            (
+                SpeedVariation::Sine {
+                    amplitude: 0.1,
+                    wavelength_m: 0.0,
+                },
+                "speed_variation.wavelength_m",
+            ),
+        ] {
+            match bad.validate() {
+                Err(DatasetError::InvalidParameter { field: f, .. }) => assert_eq!(f, field),
+                other => panic!("{bad:?}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn a_speed_variation_leaves_the_draws_alone() {
+        let counts = StudySetup::default().counts().unwrap();
+        let plain = Scenario::preset("sc3").unwrap();
+        let varied = Scenario {
+            speed_variation: SpeedVariation::Ramp { change: 0.2 },
+            ..plain.clone()
+        };
+        let (a, b) = (
+            plain.draw(7, 200.0, 3, counts).unwrap(),
+            varied.draw(7, 200.0, 3, counts).unwrap(),
+        );
+        assert_eq!(a.installation, b.installation);
+        assert_eq!(a.conditions.st_amp, b.conditions.st_amp);
+        assert_eq!(a.conditions.disturbed, b.conditions.disturbed);
+        assert_eq!(a.conditions.speed_profile, None);
+        let v = b.conditions.speed_kmh;
+        assert_eq!(
+            b.conditions.speed_profile.unwrap().points,
+            vec![[0.0, 0.9 * v], [counts.length, 1.1 * v]]
+        );
+        // Constant-speed scenarios keep their serialised form.
+        assert!(!serde_json::to_string(&plain)
+            .unwrap()
+            .contains("speed_variation"));
+        assert!(serde_json::to_string(&varied)
+            .unwrap()
+            .contains("speed_variation"));
+    }
+}
