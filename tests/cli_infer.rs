@@ -65,17 +65,15 @@ fn a_variable_speed_recording_is_diagnosed() {
         "--out",
         s(&run),
     ]));
+    // `panhead infer` with the study's models on one of the run's files.
+    let infer = |file: &str, extra: &[&str]| {
+        let recording = run.join(file);
+        let mut args = vec!["infer", "--models", s(&study), "--recording", s(&recording)];
+        args.extend(extra);
+        ok(panhead(&args))
+    };
     let csv_out = dir.join("diag.csv");
-    let o = ok(panhead(&[
-        "infer",
-        "--models",
-        s(&study),
-        "--recording",
-        s(&run.join("signals.csv")),
-        "--json",
-        "--out",
-        s(&csv_out),
-    ]));
+    let o = infer("signals.csv", &["--json", "--out", s(&csv_out)]);
     let d: Value = serde_json::from_slice(&o.stdout).unwrap();
     let mut keys: Vec<&str> = d.as_object().unwrap().keys().map(|k| k.as_str()).collect();
     keys.sort();
@@ -129,28 +127,13 @@ fn a_variable_speed_recording_is_diagnosed() {
     assert!(arms_csv.starts_with("section,x_m,kind,support_m,p_faulty,faulty_f1,faulty_f2\n"));
     assert_eq!(arms_csv.lines().count(), arms.len() + 1);
     // The Parquet recording gives the same diagnosis; with the survey each arm is named.
-    let o = ok(panhead(&[
-        "infer",
-        "--models",
-        s(&study),
-        "--recording",
-        s(&run.join("signals.parquet")),
-        "--json",
-    ]));
+    let o = infer("signals.parquet", &["--json"]);
     let p: Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(p["sections"], d["sections"]);
     assert_eq!(p["arms"], d["arms"]);
     let supports = dir.join("supports.txt");
     std::fs::write(&supports, "0\n55\n110\n165\n220\n").unwrap();
-    let o = ok(panhead(&[
-        "infer",
-        "--models",
-        s(&study),
-        "--recording",
-        s(&run.join("signals.csv")),
-        "--supports",
-        s(&supports),
-    ]));
+    let o = infer("signals.csv", &["--supports", s(&supports)]);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("section 0: 27.5–192.5 m"), "{text}");
     assert!(text.contains("p_faulty"), "{text}");

@@ -134,7 +134,14 @@ pub fn recording_sections(
         .map(|(range, windows)| {
             let table3 = table3_of(&windows, setup)?;
             let arms = detect_arms(&windows, setup)?;
-            let mean_speed_kmh = rec.mean_speed_kmh(range.0, range.1).unwrap_or(f64::NAN);
+            // A section has windows, so samples: its mean speed exists.
+            let mean_speed_kmh =
+                rec.mean_speed_kmh(range.0, range.1)
+                    .ok_or(DatasetError::InvalidParameter {
+                        field: "recording section".into(),
+                        value: range.0,
+                        allowed: "at least two samples in every section".into(),
+                    })?;
             Ok(RecordingSection {
                 range,
                 mean_speed_kmh,

@@ -4,7 +4,7 @@
 
 use panhead_features::StripSignals;
 use panhead_interaction_solver::{RunOutput, SensorTrace};
-use panhead_wavelet::{MorletCwt, MovingWindow, Padding, ScaleBand};
+use panhead_wavelet::{MorletCwt, MovingWindow, Padding, ScaleBand, Windowed};
 use serde::{Deserialize, Serialize};
 
 use crate::error::DatasetError;
@@ -169,19 +169,16 @@ impl Processor {
                             x[s].partition_point(|&p| p < section.0),
                             x[s].partition_point(|&p| p < section.1),
                         );
-                        let mut t = self.window_strip(
+                        self.window_strip(
                             STRIPS[s],
                             &x[s][i0..i1],
-                            &sawp[2 * s][i0..i1],
-                            &sawp[2 * s + 1][i0..i1],
+                            sawp[2 * s][i0..i1].to_vec(),
+                            sawp[2 * s + 1][i0..i1].to_vec(),
                             section,
-                        )?;
-                        t.sawp_right = sawp[2 * s][i0..i1].to_vec();
-                        t.sawp_left = sawp[2 * s + 1][i0..i1].to_vec();
-                        Ok(t)
+                        )
                     })
                     .collect::<Result<Vec<_>, DatasetError>>()?;
-                Ok(windows_of(strips, &self.processing.window, section))
+                Ok(on_one_grid(strips))
             })
             .collect()
     }
@@ -198,50 +195,58 @@ impl Processor {
         for strip in strips {
             let sawp_right = self.sawp(strip.right, dt)?;
             let sawp_left = self.sawp(strip.left, dt)?;
-            let mut t = self.window_strip(strip.name, strip.x, &sawp_right, &sawp_left, section)?;
-            t.sawp_right = sawp_right;
-            t.sawp_left = sawp_left;
-            traces.push(t);
+            traces.push(self.window_strip(strip.name, strip.x, sawp_right, sawp_left, section)?);
         }
-        Ok(windows_of(traces, &self.processing.window, section))
+        Ok(on_one_grid(traces))
     }
 
-    /// One strip's window means over `section` and its `Rt_stag` (the per-sample SAWP
-    /// is left empty for the caller).
+    /// One strip's trace over `section` from its per-sample SAWP at positions `x`: the
+    /// window means and `Rt_stag`, with the window grid (starts, centres).
     fn window_strip(
         &self,
         name: &str,
         x: &[f64],
-        sawp_right: &[f64],
-        sawp_left: &[f64],
+        sawp_right: Vec<f64>,
+        sawp_left: Vec<f64>,
         section: (f64, f64),
-    ) -> Result<StripTrace, DatasetError> {
+    ) -> Result<(StripTrace, Windowed), DatasetError> {
         let window = self.processing.window;
+        let mut right = window.apply(x, &sawp_right, section.0, section.1)?;
+        let left = window.apply(x, &sawp_left, section.0, section.1)?;
         let windows = StripSignals {
             name: name.into(),
-            sawp_right: window.apply(x, sawp_right, section.0, section.1)?.mean,
-            sawp_left: window.apply(x, sawp_left, section.0, section.1)?.mean,
+            sawp_right: std::mem::take(&mut right.mean),
+            sawp_left: left.mean,
         };
         let rt = windows.rt_stag()?;
-        Ok(StripTrace {
-            sawp_right: Vec::new(),
-            sawp_left: Vec::new(),
+        let trace = StripTrace {
+            sawp_right,
+            sawp_left,
             windows,
             rt,
-        })
+        };
+        Ok((trace, right))
     }
 }
 
-/// The strips' traces on the window grid of `window` over `section`.
-fn windows_of(strips: Vec<StripTrace>, window: &MovingWindow, section: (f64, f64)) -> RunWindows {
-    let count = strips.first().map_or(0, |s| s.rt.len());
-    let start: Vec<f64> = (0..count)
-        .map(|k| section.0 + k as f64 * window.hop())
+/// The strips' traces on their common window grid (the same section and windows give
+/// every strip the same grid).
+fn on_one_grid(strips: Vec<(StripTrace, Windowed)>) -> RunWindows {
+    let mut grid = Windowed {
+        start: Vec::new(),
+        centre: Vec::new(),
+        mean: Vec::new(),
+    };
+    let strips = strips
+        .into_iter()
+        .map(|(trace, g)| {
+            grid = g;
+            trace
+        })
         .collect();
-    let centre = start.iter().map(|a| a + window.length / 2.0).collect();
     RunWindows {
-        centre,
-        start,
+        centre: grid.centre,
+        start: grid.start,
         strips,
     }
 }

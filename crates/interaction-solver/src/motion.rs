@@ -176,7 +176,9 @@ impl SpeedProfile {
                 pieces.push(Piece::new(t, x, speed_at(x), 0.0, 0.0));
             }
         }
-        Ok(Trajectory { pieces })
+        let constant = pieces.iter().all(|p| p.a == 0.0 && p.g == 0.0)
+            && pieces.windows(2).all(|w| w[0].v0 == w[1].v0);
+        Ok(Trajectory { pieces, constant })
     }
 }
 
@@ -233,6 +235,8 @@ impl Piece {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
     pieces: Vec<Piece>,
+    /// Whether the speed is the same throughout (asked every step).
+    constant: bool,
 }
 
 impl Trajectory {
@@ -269,8 +273,7 @@ impl Trajectory {
 
     /// Whether the speed is the same throughout.
     pub fn is_constant(&self) -> bool {
-        self.pieces.iter().all(|p| p.a == 0.0 && p.g == 0.0)
-            && self.pieces.windows(2).all(|w| w[0].v0 == w[1].v0)
+        self.constant
     }
 }
 
