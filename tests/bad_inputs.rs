@@ -390,6 +390,33 @@ const CASES: &[Case] = &[
         needle: "no-model.json",
         no_output: None,
     },
+    // Lane widths are the solver's; others are refused before any run.
+    Case {
+        files: &[],
+        args: &["dataset", "bench", "--lanes", "5"],
+        needle: "--lanes 5",
+        no_output: None,
+    },
+    Case {
+        files: &[],
+        args: &["dataset", "bench", "--lanes", "8", "--runs", "0"],
+        needle: "--runs 0",
+        no_output: None,
+    },
+    // `reproduce --verify` of a folder that is no study, and of one not finished (the
+    // cases that need a finished study are in tests/cli_reproduce.rs).
+    Case {
+        files: &[],
+        args: &["reproduce", "--verify", "{d}/no-study"],
+        needle: "not a `panhead reproduce` folder",
+        no_output: None,
+    },
+    Case {
+        files: &[("unfinished/profile.json", "{}")],
+        args: &["reproduce", "--verify", "{d}/unfinished"],
+        needle: "checksums.json",
+        no_output: Some("unfinished/checksums.json"),
+    },
 ];
 
 fn expand(arg: &str, d: &Path) -> String {
@@ -406,7 +433,9 @@ fn every_bad_input_is_a_clear_error() {
     let mut failures = Vec::new();
     for case in CASES {
         for (name, text) in case.files {
-            std::fs::write(d.join(name), text).unwrap();
+            let path = d.join(name);
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(path, text).unwrap();
         }
         let args: Vec<String> = case.args.iter().map(|a| expand(a, &d)).collect();
         let o = Command::new(env!("CARGO_BIN_EXE_panhead"))

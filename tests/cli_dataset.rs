@@ -125,6 +125,12 @@ fn threads_resume_and_shards_give_identical_bytes() {
     let two = scratch("two");
     ok(&generate(&two, &["--threads", "2"]));
     same_tables(&one, &two);
+    // Lane widths: every run is the run alone, whatever runs beside it in its batch.
+    for lanes in ["1", "2", "16"] {
+        let l = scratch(&format!("lanes{lanes}"));
+        ok(&generate(&l, &["--threads", "2", "--lanes", lanes]));
+        same_tables(&one, &l);
+    }
 
     // Shards, merged.
     let (s0, s1, merged) = (scratch("s0"), scratch("s1"), scratch("merged"));
@@ -182,6 +188,8 @@ fn threads_resume_and_shards_give_identical_bytes() {
             "7",
             "--threads",
             "1",
+            "--lanes",
+            "1",
             "--out",
         ])
         .arg(&killed)
@@ -238,6 +246,10 @@ fn bad_dataset_input_is_a_clear_error() {
         (
             vec!["--speed", "300", "--count", "6", "--shard", "3/2"],
             "shard \"3/2\"",
+        ),
+        (
+            vec!["--speed", "300", "--count", "6", "--lanes", "3"],
+            "--lanes 3",
         ),
         (
             vec!["--speed", "300", "--count", "6", "--threads", "0"],

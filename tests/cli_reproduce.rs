@@ -177,5 +177,141 @@ fn a_small_study_end_to_end() {
         "{}",
         stderr(&o)
     );
+    std::fs::remove_file(&other).unwrap();
+    verification(&dir);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `--verify` on the finished study `dir` (28 simulations): all of it run again matches;
+/// an edited row, a missing file and rows that a changed binary would not make are caught;
+/// bad folders and flags are refused with exit 2.
+fn verification(dir: &Path) {
+    let d = dir.to_str().unwrap();
+    let verify = |extra: &[&str]| {
+        let mut args = vec!["reproduce", "--verify", d, "--threads", "2"];
+        args.extend(extra);
+        panhead(&args)
+    };
+    let json = |o: &Output| -> Value { serde_json::from_slice(&o.stdout).unwrap() };
+    let o = verify(&["--sample", "28", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(keys(&v), ["dir", "files", "pass", "runs"]);
+    assert_eq!(v["runs"].as_array().unwrap().len(), 28);
+    for r in v["runs"].as_array().unwrap() {
+        assert_eq!(r["max_rel_diff"], 0.0, "{r}");
+    }
+    assert!(v["files"].as_array().unwrap().len() > 40);
+    // The text form, and the default sample of 20 spread over all six datasets.
+    let o = verify(&[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("verified") && text.contains("sc3_300"),
+        "{text}"
+    );
+
+    let t3 = dir.join("datasets/sc1_200/table3.csv");
+    let original = std::fs::read_to_string(&t3).unwrap();
+    // An edited row: the file no longer matches its checksum, and the run differs.
+    let mut lines: Vec<String> = original.lines().map(str::to_string).collect();
+    let mut cells: Vec<String> = lines[2].split(',').map(str::to_string).collect();
+    let run = cells[0].clone();
+    cells[3] = format!("{}", cells[3].parse::<f64>().unwrap() * 1.01 + 1e-3);
+    lines[2] = cells.join(",");
+    let edited = lines.join("\n") + "\n";
+    std::fs::write(&t3, &edited).unwrap();
+    let o = verify(&["--sample", "28", "--json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v = json(&o);
+    let status = |v: &Value, file: &str| {
+        v["files"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|f| f["file"] == file)
+            .map(|f| f["status"].as_str().unwrap().to_string())
+    };
+    assert_eq!(
+        status(&v, "datasets/sc1_200/table3.csv").as_deref(),
+        Some("changed")
+    );
+    let bad: Vec<&Value> = v["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|r| r["pass"] == false)
+        .collect();
+    assert_eq!(bad.len(), 1, "{bad:?}");
+    assert_eq!(bad[0]["dataset"], "sc1_200");
+    assert_eq!(bad[0]["run"].to_string(), run);
+    // Rows a changed binary would not make, under a checksum that vouches for them.
+    let sums_path = dir.join("checksums.json");
+    let sums = std::fs::read_to_string(&sums_path).unwrap();
+    let digest = |path: &Path| {
+        let o = Command::new("sha256sum").arg(path).output().unwrap();
+        String::from_utf8_lossy(&o.stdout)
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .to_string()
+    };
+    std::fs::write(&t3, &original).unwrap();
+    let old_digest = digest(&t3);
+    std::fs::write(&t3, &edited).unwrap();
+    std::fs::write(&sums_path, sums.replace(&old_digest, &digest(&t3))).unwrap();
+    let o = verify(&["--sample", "28", "--json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v = json(&o);
+    assert!(v["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|f| f["status"] == "ok"));
+    assert_eq!(v["pass"], false);
+    std::fs::write(&t3, &original).unwrap();
+    std::fs::write(&sums_path, &sums).unwrap();
+    // A missing file.
+    let fig = dir.join("figures/fig08.png");
+    let png = std::fs::read(&fig).unwrap();
+    std::fs::remove_file(&fig).unwrap();
+    let o = verify(&["--sample", "3", "--json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(
+        status(&json(&o), "figures/fig08.png").as_deref(),
+        Some("missing")
+    );
+    std::fs::write(&fig, png).unwrap();
+    assert_eq!(verify(&["--sample", "3"]).status.code(), Some(0));
+
+    // Bad input: exit 2, the file or flag named, nothing written.
+    let refused = |o: Output, needle: &str| {
+        assert_eq!(o.status.code(), Some(2), "{needle}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{needle}: {}", stderr(&o));
+    };
+    refused(verify(&["--sample", "0"]), "--sample 0");
+    refused(verify(&["--sample", "29"]), "--sample 29");
+    refused(panhead(&["reproduce", "--sample", "3"]), "--verify");
+    let empty = dir.join("not-a-study");
+    std::fs::create_dir_all(&empty).unwrap();
+    refused(
+        panhead(&["reproduce", "--verify", empty.to_str().unwrap()]),
+        "profile.json",
+    );
+    std::fs::remove_file(&sums_path).unwrap();
+    refused(verify(&[]), "checksums.json");
+    std::fs::write(&sums_path, &sums).unwrap();
+    let manifest = dir.join("datasets/sc2_300/manifest.json");
+    let m = std::fs::read_to_string(&manifest).unwrap();
+    std::fs::write(
+        &manifest,
+        m.replace("\"complete\": true", "\"complete\": false"),
+    )
+    .unwrap();
+    refused(verify(&[]), "incomplete");
+    std::fs::write(&manifest, &m).unwrap();
+    std::fs::write(&t3, original.replace(&lines[1][..5], "oops,")).unwrap();
+    refused(verify(&[]), "table3.csv, line 2");
+    std::fs::write(&t3, &original).unwrap();
+    assert!(!dir.join("not-a-study/checksums.json").exists());
 }

@@ -20,13 +20,15 @@ use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Mutex;
 
 use serde::{Deserialize, Serialize};
 
+use crate::batch::BatchOptions;
 use crate::error::DatasetError;
-use crate::scenario::{Conditions, Scenario};
-use crate::simulation::{simulate, table3_names, table4_feature_names, ArmTruth, Detection};
+use crate::scenario::{Conditions, Scenario, SimulationDraw};
+use crate::simulation::{
+    table3_names, table4_feature_names, ArmTruth, Detection, SimulationResult,
+};
 use crate::table::{Column, Table};
 
 /// Which part of a dataset a folder holds: simulations with `index % count == index_of`.
@@ -304,6 +306,9 @@ pub struct GenerateOptions {
     pub shard: Option<Shard>,
     /// Also write each simulation's raw signals.
     pub keep_signals: bool,
+    /// Runs advancing together on each thread (`None`: chosen for the L2 cache,
+    /// [`crate::batch::lane_width`]); results do not depend on it.
+    pub lanes: Option<usize>,
 }
 
 fn check_manifest(dir: &Path, found: &Manifest, expected: &Manifest) -> Result<(), DatasetError> {
@@ -384,41 +389,47 @@ pub fn generate(
     let total = wanted.len() as u64;
     let finished = AtomicU64::new(done.len() as u64);
     let scenario = &spec.scenario;
-    let one = |index: u64| -> Result<(), DatasetError> {
-        let draw = scenario.draw(spec.seed, spec.speed_kmh, index, counts)?;
-        let r = simulate(
-            &scenario.setup,
-            &draw,
-            scenario.faulty_threshold,
-            options.keep_signals,
-        )?;
-        if let Some(run) = &r.run {
-            let table = crate::output::signals_table(run, &r.stagger)?;
-            table.write(&dir.join("signals"), &format!("{index:07}"))?;
-        }
-        let record = RunRecord {
-            conditions: draw.conditions,
-            arms: r.arms,
-            detected: r.detected,
-            table3: r.table3,
-            table4: r
-                .table4
-                .into_iter()
-                .map(|(arm, features, faulty)| Table4Row {
-                    arm,
-                    features,
-                    faulty,
-                })
-                .collect(),
+    let consume =
+        |_: usize, draw: SimulationDraw, r: SimulationResult| -> Result<(), DatasetError> {
+            let index = draw.conditions.index;
+            if let Some(run) = &r.run {
+                let table = crate::output::signals_table(run, &r.stagger)?;
+                table.write(&dir.join("signals"), &format!("{index:07}"))?;
+            }
+            let record = RunRecord {
+                conditions: draw.conditions,
+                arms: r.arms,
+                detected: r.detected,
+                table3: r.table3,
+                table4: r
+                    .table4
+                    .into_iter()
+                    .map(|(arm, features, faulty)| Table4Row {
+                        arm,
+                        features,
+                        faulty,
+                    })
+                    .collect(),
+            };
+            write_atomic(&record_path(dir, index), &to_json(&record)?)?;
+            progress(finished.fetch_add(1, Ordering::Relaxed) + 1, total);
+            Ok(())
         };
-        write_atomic(&record_path(dir, index), &to_json(&record)?)
-    };
     progress(finished.load(Ordering::Relaxed), total);
-    crate::pool::for_each(pending.len(), options.threads, &|k| {
-        one(pending[k])?;
-        progress(finished.fetch_add(1, Ordering::Relaxed) + 1, total);
-        Ok(())
-    })?;
+    if !pending.is_empty() {
+        crate::batch::simulate_all(
+            &scenario.setup,
+            scenario.faulty_threshold,
+            pending.len(),
+            &|k| scenario.draw(spec.seed, spec.speed_kmh, pending[k], counts),
+            &BatchOptions {
+                threads: options.threads,
+                lanes: options.lanes,
+                keep_run: options.keep_signals,
+            },
+            &consume,
+        )?;
+    }
     let records = read_records(dir)?;
     finish(dir, &mut manifest, &records)?;
     Ok(manifest)
@@ -643,38 +654,47 @@ pub struct SpeedBench {
     pub runs: u64,
     /// Finished simulations per wall-clock minute, all threads together.
     pub runs_per_minute: f64,
-    /// Share of the work spent on SAWP, windows, features and detection.
+    /// Share of the threads' wall time spent on SAWP, windows, features and detection.
     pub processing_share: f64,
+    /// Runs advancing together on each thread.
+    pub lanes: usize,
+    /// Threads.
+    pub threads: usize,
 }
 
-/// Runs `runs` simulations of `scenario` at each speed on `threads` threads and returns
-/// the throughput; nothing is written.
+/// Runs `runs` simulations of `scenario` at each speed through the batched path of
+/// [`generate`] (`lanes` as there) on `threads` threads and returns the throughput;
+/// nothing is written.
 pub fn bench(
     scenario: &Scenario,
     speeds: &[f64],
     runs: u64,
     threads: usize,
+    lanes: Option<usize>,
 ) -> Result<Vec<SpeedBench>, DatasetError> {
     let counts = scenario.setup.counts()?;
     let mut out = Vec::with_capacity(speeds.len());
     for &speed in speeds {
-        let times: Mutex<(f64, f64)> = Mutex::new((0.0, 0.0));
-        let t0 = std::time::Instant::now();
-        crate::pool::for_each(runs as usize, threads, &|i| {
-            let d = scenario.draw(0, speed, i as u64, counts)?;
-            let r = simulate(&scenario.setup, &d, scenario.faulty_threshold, false)?;
-            let mut t = times.lock().expect("times lock");
-            t.0 += r.solver_seconds;
-            t.1 += r.processing_seconds;
-            Ok(())
-        })?;
-        let wall = t0.elapsed().as_secs_f64();
-        let (solver, processing) = times.into_inner().expect("times lock");
+        let stats = crate::batch::simulate_all(
+            &scenario.setup,
+            scenario.faulty_threshold,
+            runs as usize,
+            &|k| scenario.draw(0, speed, k as u64, counts),
+            &BatchOptions {
+                threads,
+                lanes,
+                keep_run: false,
+            },
+            &|_, _, _| Ok(()),
+        )?;
         out.push(SpeedBench {
             speed_kmh: speed,
             runs,
-            runs_per_minute: 60.0 * runs as f64 / wall,
-            processing_share: processing / (solver + processing),
+            runs_per_minute: 60.0 * runs as f64 / stats.wall_seconds,
+            processing_share: stats.processing_seconds
+                / (stats.wall_seconds * stats.threads as f64),
+            lanes: stats.lanes,
+            threads: stats.threads,
         });
     }
     Ok(out)

@@ -45,6 +45,7 @@
 
 #![warn(missing_docs)]
 
+pub mod batch;
 pub mod dataset;
 pub mod diagnosis;
 pub mod en50318;
@@ -74,8 +75,8 @@ pub use scenario::{
     simulation_seed, Conditions, Scenario, SimulationDraw, SpeedVariation, StaggerDraw,
 };
 pub use simulation::{
-    detect_arms, simulate, table3_names, table3_of, table4_feature_names, table4_rows, ArmTruth,
-    Detection, RunConfig, SimulationResult, StudySetup,
+    detect_arms, simulate, simulate_installed, table3_names, table3_of, table4_feature_names,
+    table4_rows, ArmTruth, Detection, RunConfig, SimulationResult, StudyLine, StudySetup,
 };
 pub use trends::{
     measure, speed_sweep, validate_stagger, StaggerReport, StaggerValidation, TraceMeasures,

@@ -7,7 +7,7 @@ use panhead_features::{
     DetectionConfig, Extremum, SteadyArm, Table3Config,
 };
 use panhead_interaction_solver::{
-    IntegrationParameters, LineGeometry, PantographRun, RunOutput, Simulation, SpeedProfile,
+    IntegrationParameters, PantographRun, Run, RunOutput, SpeedProfile, StructureVariant,
 };
 use panhead_ocl_model::{LineCounts, StaggerConfig, StaggerGeometry};
 use panhead_pantograph::{FlexibleConfig, FlexiblePantograph};
@@ -135,7 +135,8 @@ pub struct SimulationResult {
     pub run: Option<RunOutput>,
     /// The lateral position of the wire along the line.
     pub stagger: StaggerGeometry,
-    /// Wall time of the line's set-up and the run (s).
+    /// Wall time from the run's set-up to its last step (s); in a batch the lanes beside
+    /// it share that time.
     pub solver_seconds: f64,
     /// Wall time of SAWP, windows, features and detection (s).
     pub processing_seconds: f64,
@@ -207,49 +208,182 @@ pub fn table4_rows(
 }
 
 /// Runs and processes one simulation of `draw` on `setup`'s line; `keep_run` keeps the
-/// raw traces in the result.
+/// raw traces in the result. The same run, bit for bit, as the dataset that holds the
+/// draw makes it ([`crate::batch::simulate_all`]).
 pub fn simulate(
     setup: &StudySetup,
     draw: &SimulationDraw,
     faulty_threshold: f64,
     keep_run: bool,
 ) -> Result<SimulationResult, DatasetError> {
-    let c = &draw.conditions;
-    let t0 = std::time::Instant::now();
-    let line = Line::with_installation(&setup.line, &draw.installation)?;
-    let stagger = StaggerGeometry::new(
-        &StaggerConfig {
-            amplitude: c.st_amp,
-            centre: c.st_ct,
-            first_right: true,
+    let result = std::sync::Mutex::new(None);
+    let options = crate::batch::BatchOptions {
+        threads: 1,
+        lanes: Some(1),
+        keep_run,
+    };
+    crate::batch::simulate_all(
+        setup,
+        faulty_threshold,
+        1,
+        &|_| Ok(draw.clone()),
+        &options,
+        &|_, _, r| {
+            *result.lock().expect("result lock") = Some(r);
+            Ok(())
         },
-        line.supports(),
-        &draw.installation.steady_arm_lateral_offsets,
-        &c.disturbed,
     )?;
-    let panto = FlexiblePantograph::new(&setup.pantograph)?;
-    let lead = setup.pantograph.strip_spacing / 2.0;
-    let sim = Simulation::new(line.catenary(), setup.integration)?;
-    let lateral = |x: f64| stagger.lateral_at(x);
-    let wear = |x: f64| draw.installation.wear.depth_at(x);
-    let speed = c
-        .speed_profile
-        .clone()
-        .unwrap_or_else(|| SpeedProfile::constant(c.speed_kmh));
-    let duration = line.duration_of(&speed.trajectory(line.run_start())?, lead);
+    Ok(result
+        .into_inner()
+        .expect("result lock")
+        .expect("one simulation"))
+}
+
+/// [`simulate`] the way it was done before runs shared a line: the line assembled and
+/// solved with `draw`'s installation, its own factorization, one run alone. Kept as the
+/// reference that the shared line is tested against (`tests/shared_line.rs`).
+pub fn simulate_installed(
+    setup: &StudySetup,
+    draw: &SimulationDraw,
+    faulty_threshold: f64,
+    keep_run: bool,
+) -> Result<SimulationResult, DatasetError> {
+    let study = StudyLine {
+        line: Line::with_installation(&setup.line, &draw.installation)?,
+        panto: FlexiblePantograph::new(&setup.pantograph)?,
+        nominal: false,
+    };
+    let sim =
+        panhead_interaction_solver::Simulation::new(study.line.catenary(), setup.integration)?;
+    let run = StudyRun::new(&study, setup, 0, draw.clone())?;
     let out = sim.run(
-        &[PantographRun {
-            model: &panto,
+        run.pantographs(),
+        &panhead_interaction_solver::LineGeometry {
+            lateral: &|x| run.lateral(x),
+            wear: &|x| run.wear(x),
+        },
+        run.duration(),
+    )?;
+    process(setup, &study.line, &run, out, faulty_threshold, keep_run)
+}
+
+/// The nominal line and the pantograph of a study, built once and shared by all its runs:
+/// each run's installation enters as a [`StructureVariant`] on it.
+pub struct StudyLine {
+    line: Line,
+    panto: FlexiblePantograph,
+    /// Whether `line` is the nominal line (runs then carry their installation).
+    nominal: bool,
+}
+
+impl StudyLine {
+    /// Builds `setup`'s nominal line and pantograph.
+    pub fn new(setup: &StudySetup) -> Result<Self, DatasetError> {
+        Ok(Self {
+            line: Line::new(&setup.line)?,
+            panto: FlexiblePantograph::new(&setup.pantograph)?,
+            nominal: true,
+        })
+    }
+
+    /// The nominal line.
+    pub fn line(&self) -> &Line {
+        &self.line
+    }
+}
+
+/// One simulation prepared for the solver: its draw, the wire's lateral geometry and
+/// wear, its installation as a variant of the nominal line, the pantograph's run.
+pub(crate) struct StudyRun<'p> {
+    pub tag: usize,
+    pub draw: SimulationDraw,
+    pub stagger: StaggerGeometry,
+    /// The installation on the nominal line; `None` when the line is built installed.
+    variant: Option<StructureVariant>,
+    pantographs: Vec<PantographRun<'p>>,
+    duration: f64,
+    pub started: std::time::Instant,
+}
+
+impl<'p> StudyRun<'p> {
+    /// `draw` on `study`'s line, with the caller's `tag`.
+    pub fn new(
+        study: &'p StudyLine,
+        setup: &StudySetup,
+        tag: usize,
+        draw: SimulationDraw,
+    ) -> Result<Self, DatasetError> {
+        let started = std::time::Instant::now();
+        let line = &study.line;
+        let c = &draw.conditions;
+        let stagger = StaggerGeometry::new(
+            &StaggerConfig {
+                amplitude: c.st_amp,
+                centre: c.st_ct,
+                first_right: true,
+            },
+            line.supports(),
+            &draw.installation.steady_arm_lateral_offsets,
+            &c.disturbed,
+        )?;
+        let variant = study
+            .nominal
+            .then(|| StructureVariant::installation(line.catenary(), &draw.installation))
+            .transpose()?;
+        let lead = setup.pantograph.strip_spacing / 2.0;
+        let speed = c
+            .speed_profile
+            .clone()
+            .unwrap_or_else(|| SpeedProfile::constant(c.speed_kmh));
+        let duration = line.duration_of(&speed.trajectory(line.run_start())?, lead);
+        let pantographs = vec![PantographRun {
+            model: &study.panto,
             start: line.run_start(),
             speed,
-        }],
-        &LineGeometry {
-            lateral: &lateral,
-            wear: &wear,
-        },
-        duration,
-    )?;
-    let solver_seconds = t0.elapsed().as_secs_f64();
+        }];
+        Ok(Self {
+            tag,
+            draw,
+            stagger,
+            variant,
+            pantographs,
+            duration,
+            started,
+        })
+    }
+}
+
+impl Run for StudyRun<'_> {
+    fn pantographs(&self) -> &[PantographRun<'_>] {
+        &self.pantographs
+    }
+    fn lateral(&self, x: f64) -> f64 {
+        self.stagger.lateral_at(x)
+    }
+    fn wear(&self, x: f64) -> f64 {
+        self.draw.installation.wear.depth_at(x)
+    }
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+    fn variant(&self) -> Option<&StructureVariant> {
+        self.variant.as_ref()
+    }
+}
+
+/// The features of a finished run: SAWP, windows, `Rt_stag`, Table 3, steady-arm
+/// detection matched to the true arms, Table 4.
+pub(crate) fn process(
+    setup: &StudySetup,
+    line: &Line,
+    run: &StudyRun<'_>,
+    out: RunOutput,
+    faulty_threshold: f64,
+    keep_run: bool,
+) -> Result<SimulationResult, DatasetError> {
+    let solver_seconds = run.started.elapsed().as_secs_f64();
+    let c = &run.draw.conditions;
+    let stagger = &run.stagger;
     let t0 = std::time::Instant::now();
     let windows = Processor::new(setup.processing)?.process(&out, 0, line.section())?;
     let features = table3_of(&windows, setup)?;
@@ -311,7 +445,7 @@ pub fn simulate(
         table4,
         windows,
         run: keep_run.then_some(out),
-        stagger,
+        stagger: stagger.clone(),
         solver_seconds,
         processing_seconds: t0.elapsed().as_secs_f64(),
     })

@@ -30,6 +30,14 @@
 //! [`reference::reference_contact_forces`], the dense full-system path that the fast path
 //! is tested against (small models only: it solves the whole system every iteration).
 //!
+//! ## Many runs on one structure
+//! [`Simulation::run_batch`] and [`Simulation::run_stream`] advance runs together in lanes
+//! that share the factor and the influence columns, a lane refilled as soon as its run
+//! ends; each run's result is bit for bit that of the run alone, at any width and beside
+//! any runs. Runs of different installations share one structure through a
+//! [`StructureVariant`] (an extra constant load and shifted tension-only lengths, such as
+//! a catenary's mast heights and dropper lengths): a [`Run`] job carries its own.
+//!
 //! ## Example
 //! ```
 //! use panhead_interaction_solver::{IntegrationParameters, LineGeometry, PantographRun, Simulation};
@@ -80,5 +88,7 @@ pub use output::{
 pub use panhead_ocl_model::banded::{BandedCholesky, SymBanded};
 pub use params::IntegrationParameters;
 pub use setup::{LineGeometry, PantographRun};
-pub use solver::{RunSpec, Simulation, Stepper, LANES};
-pub use structure::{ContactPoint, Structure, TensionOnly, MAX_POINT_DOFS};
+pub use solver::{
+    l2_cache_bytes, lane_width_for_cache, Run, RunSpec, Simulation, Stepper, LANES, LANE_WIDTHS,
+};
+pub use structure::{ContactPoint, Structure, StructureVariant, TensionOnly, MAX_POINT_DOFS};

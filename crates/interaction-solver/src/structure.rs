@@ -6,7 +6,7 @@
 //! solver from what the trait gives ([`crate::Simulation::static_state`]).
 
 use panhead_ocl_model::banded::SymBanded;
-use panhead_ocl_model::{Catenary, WirePoint};
+use panhead_ocl_model::{Catenary, InstallationSample, WirePoint};
 
 use crate::SolverError;
 
@@ -227,5 +227,157 @@ impl Structure for Catenary {
             .filter(|s| !s.anchor)
             .map(|s| (s.x, s.cw_dof))
             .collect()
+    }
+}
+
+/// How one run's structure differs from the one a [`crate::Simulation`] was built on,
+/// without touching its matrices, so that runs of different installations share one
+/// factorization and advance together in a batch.
+///
+/// Two kinds of difference are exact in a linear structure with tension-only members:
+/// - an extra constant load (a support whose unloaded height is `Δh` higher adds
+///   `k·Δh` at its DoF; a prescribed displacement is a load through the stiffness);
+/// - a change of each tension-only member's unstretched length (a dropper made `ΔL`
+///   longer): its slack threshold moves by `ΔL`, and its balancing force `k·ΔL` (down at
+///   the top, up at the bottom) joins the constant load. The member keeps its stiffness.
+///
+/// The rest state and a pantograph's operating height are solved for each run with its
+/// own load and lengths.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct StructureVariant {
+    /// Extra constant load `(DoF, N)`, up positive.
+    pub load: Vec<(usize, f64)>,
+    /// Change of each tension-only member's unstretched length (m), in
+    /// [`Structure::tension_only`] order; empty for none.
+    pub length_offsets: Vec<f64>,
+}
+
+/// A structure with a [`StructureVariant`] applied: the base's matrices, its own constant
+/// load and tension-only lengths.
+pub(crate) struct Varied<'a> {
+    base: &'a dyn Structure,
+    load: Vec<f64>,
+    members: Vec<TensionOnly>,
+}
+
+impl<'a> Varied<'a> {
+    /// `base` with `variant`; an error names a DoF out of range, a value that is not
+    /// finite, or a length list of the wrong size.
+    pub fn new(base: &'a dyn Structure, variant: &StructureVariant) -> Result<Self, SolverError> {
+        let n = base.dofs();
+        let mut load = base.constant_load();
+        let mut members = base.tension_only();
+        for (k, &(d, f)) in variant.load.iter().enumerate() {
+            if d >= n || !f.is_finite() {
+                return Err(SolverError::InvalidParameter {
+                    field: format!("structure variant load {k} (DoF {d})"),
+                    value: f,
+                    allowed: format!("finite, at a DoF below {n}"),
+                });
+            }
+            load[d] += f;
+        }
+        let offsets = &variant.length_offsets;
+        if !offsets.is_empty() && offsets.len() != members.len() {
+            return Err(SolverError::InvalidParameter {
+                field: "structure variant length_offsets".into(),
+                value: offsets.len() as f64,
+                allowed: format!("none or one per tension-only member ({})", members.len()),
+            });
+        }
+        for (i, (m, &dl)) in members.iter_mut().zip(offsets).enumerate() {
+            if !(dl.is_finite() && (m.length + dl).is_finite()) {
+                return Err(SolverError::InvalidParameter {
+                    field: format!("structure variant length_offsets[{i}]"),
+                    value: dl,
+                    allowed: "finite".into(),
+                });
+            }
+            m.length += dl;
+            // The balancing force of the longer member, k·ΔL (Structure::constant_load
+            // holds every member taut).
+            load[m.top] += m.stiffness * dl;
+            load[m.bottom] -= m.stiffness * dl;
+        }
+        Ok(Self {
+            base,
+            load,
+            members,
+        })
+    }
+
+    /// The tension-only members with their lengths.
+    pub fn members(&self) -> &[TensionOnly] {
+        &self.members
+    }
+}
+
+impl Structure for Varied<'_> {
+    fn dofs(&self) -> usize {
+        self.base.dofs()
+    }
+    fn mass(&self) -> &SymBanded {
+        self.base.mass()
+    }
+    fn stiffness(&self) -> &SymBanded {
+        self.base.stiffness()
+    }
+    fn rayleigh(&self) -> (f64, f64) {
+        self.base.rayleigh()
+    }
+    fn constant_load(&self) -> Vec<f64> {
+        self.load.clone()
+    }
+    fn tension_only(&self) -> Vec<TensionOnly> {
+        self.members.clone()
+    }
+    fn contact_point(&self, x: f64) -> Result<ContactPoint, SolverError> {
+        self.base.contact_point(x)
+    }
+    fn extent(&self) -> (f64, f64) {
+        self.base.extent()
+    }
+    fn observed(&self) -> Vec<(f64, usize)> {
+        self.base.observed()
+    }
+    fn wave_speed(&self) -> Option<f64> {
+        self.base.wave_speed()
+    }
+    fn period(&self) -> Option<f64> {
+        self.base.period()
+    }
+}
+
+impl StructureVariant {
+    /// The installation deviations of `sample` on the nominal `catenary`: each steady
+    /// arm's mast height `Δh` as the load `k_MW·Δh` at its messenger-wire DoF, each
+    /// dropper's length offset as it is. The catenary so varied equals
+    /// `Catenary::with_installation(config, sample)` (tested in `tests/variant.rs`).
+    pub fn installation(
+        catenary: &Catenary,
+        sample: &InstallationSample,
+    ) -> Result<Self, SolverError> {
+        let supports = catenary.supports();
+        let droppers = catenary.droppers();
+        sample.check_sizes(supports.len() - 2, droppers.len())?;
+        for (d, dl) in droppers.iter().zip(&sample.dropper_length_offsets) {
+            if !(d.length + dl > 0.0) {
+                return Err(panhead_ocl_model::OclError::InvalidParameter {
+                    field: "dropper_length_offsets".into(),
+                    value: *dl,
+                    allowed: "small enough to keep every dropper longer than zero".into(),
+                }
+                .into());
+            }
+        }
+        let load = supports[1..supports.len() - 1]
+            .iter()
+            .zip(&sample.mast_height_offsets)
+            .map(|(s, dh)| (s.mw_dof, s.mw_stiffness * dh))
+            .collect();
+        Ok(Self {
+            load,
+            length_offsets: sample.dropper_length_offsets.clone(),
+        })
     }
 }

@@ -78,9 +78,11 @@ fn droppers_slack_at_rest_fast_equals_reference() {
     let reference = reference_contact_forces(&cat, &params, &run, &geo, 0.8).unwrap();
     let peak = reference[0].iter().copied().fold(0.0, f64::max);
     let d = max_diff(&fast.contacts[0].force, &reference[0]);
-    // 1.03e-8 of the peak here; the path that carried the slack forces among the step's
-    // forces gave 1.06e-8 on the same run (the contact stiffness amplifies rounding).
-    assert!(d < 2e-8 * peak, "max difference {d} N of {peak} N");
+    // 2.7e-8 of the peak here (1.03e-8 while a longer dropper took the stiffness EA/L of
+    // its new length, a slightly different problem; the path that carried the slack
+    // forces among the step's forces gave 1.06e-8 on that one): rounding, amplified by
+    // the contact stiffness. A dropper's force or slack taken wrongly differs by newtons.
+    assert!(d < 5e-8 * peak, "max difference {d} N of {peak} N");
 }
 
 #[test]

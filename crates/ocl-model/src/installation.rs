@@ -227,21 +227,44 @@ impl WearProfile {
                 (std::f64::consts::TAU * k, amp, phase)
             })
             .collect();
-        let raw: Vec<f64> = (0..samples)
-            .map(|j| {
-                let x = j as f64 * config.spacing;
-                harmonics
-                    .iter()
-                    .map(|(w, a, p)| a * (w * x + p).cos())
-                    .sum()
-            })
-            .collect();
+        let raw = cosine_sum(&harmonics, config.spacing, samples);
         let lo = raw.iter().copied().fold(f64::INFINITY, f64::min);
         Self {
             spacing: config.spacing,
             depth: raw.iter().map(|v| (v - lo).min(config.max_depth)).collect(),
         }
     }
+}
+
+/// `Σ a·cos(w·x_j + p)` over `harmonics` `(w, a, p)` at `x_j = j·spacing`, `j < samples`.
+///
+/// Each harmonic's cosines along the samples come by the recurrence
+/// `cos((j+1)θ + p) = 2·cos θ·cos(jθ + p) − cos((j−1)θ + p)`, started afresh from two
+/// exact cosines every `ANCHOR` samples, so its rounding stays near 1e-14 (a cosine per
+/// sample and harmonic took a tenth of a study's time).
+fn cosine_sum(harmonics: &[(f64, f64, f64)], spacing: f64, samples: usize) -> Vec<f64> {
+    const ANCHOR: usize = 64;
+    let mut raw = vec![0.0; samples];
+    for &(w, a, p) in harmonics {
+        let two_cos = 2.0 * (w * spacing).cos();
+        for (b, block) in raw.chunks_mut(ANCHOR).enumerate() {
+            let at = |j: usize| (w * ((b * ANCHOR + j) as f64 * spacing) + p).cos();
+            let (mut c0, mut c1) = (at(0), at(1));
+            for (k, r) in block.iter_mut().enumerate() {
+                let c = match k {
+                    0 => c0,
+                    1 => c1,
+                    _ => {
+                        let c2 = two_cos.mul_add(c1, -c0);
+                        (c0, c1) = (c1, c2);
+                        c2
+                    }
+                };
+                *r += a * c;
+            }
+        }
+    }
+    raw
 }
 
 fn stream(seed: u64, id: u64) -> ChaCha8Rng {
@@ -285,7 +308,9 @@ impl InstallationSample {
         Self::draw(&InstallationConfig::none(), counts, 0.0, 0).expect("valid nominal config")
     }
 
-    pub(crate) fn check_sizes(&self, steady_arms: usize, droppers: usize) -> Result<(), OclError> {
+    /// Checks that the sample holds one deviation per steady arm and per dropper, and
+    /// names the list that does not.
+    pub fn check_sizes(&self, steady_arms: usize, droppers: usize) -> Result<(), OclError> {
         for (field, found, expected) in [
             (
                 "mast_height_offsets",
@@ -319,5 +344,34 @@ impl InstallationSample {
             check_finite(field, *v)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod cosine_tests {
+    #[test]
+    fn the_recurrence_gives_the_cosines() {
+        // The wear's band: wavelengths 1 to 110 m on a 5 cm grid over 770 m.
+        let h: Vec<(f64, f64, f64)> = (0..256)
+            .map(|i| {
+                let k = 1.0 / 110.0 + (i as f64 + 0.5) * (1.0 - 1.0 / 110.0) / 256.0;
+                (
+                    std::f64::consts::TAU * k,
+                    1e-4 / (1.0 + i as f64),
+                    0.37 * i as f64,
+                )
+            })
+            .collect();
+        let n = 15_401;
+        let fast = super::cosine_sum(&h, 0.05, n);
+        let worst = (0..n)
+            .map(|j| {
+                let x = j as f64 * 0.05;
+                let direct: f64 = h.iter().map(|(w, a, p)| a * (w * x + p).cos()).sum();
+                (direct - fast[j]).abs()
+            })
+            .fold(0.0, f64::max);
+        // Against amplitudes summing to 6e-4 m: 2e-16 m measured.
+        assert!(worst < 1e-15, "largest difference {worst:e} m");
     }
 }

@@ -131,6 +131,13 @@ impl Catenary {
     /// Builds the catenary as installed: the nominal design, then the mast-height and
     /// dropper-length deviations of `sample` applied, then the static state re-solved
     /// (droppers may slacken).
+    ///
+    /// A dropper made `ΔL` longer keeps the axial stiffness of its designed length: the
+    /// installation tolerance (σ 6.6 mm) moves where it goes slack, and the change of
+    /// `EA/L` it would bring (under 1 %) is left out, so that the installed line differs
+    /// from the nominal one by loads and slack thresholds alone and every run of a study
+    /// can share the nominal line's factorization (`panhead-interaction-solver`'s
+    /// `StructureVariant`).
     pub fn with_installation(
         config: &CatenaryConfig,
         sample: &InstallationSample,
@@ -162,7 +169,6 @@ impl Catenary {
                         allowed: "small enough to keep every dropper longer than zero".into(),
                     });
                 }
-                d.stiffness = config.dropper.axial_stiffness / d.length;
             }
         }
         let (k_base, mass, f_base) = assemble(config, &layout, &droppers, &supports);

@@ -58,14 +58,20 @@ pub enum DatasetCommand {
     /// Simulations per minute at 100, 200 and 300 km/h with all cores (Scenario 1), and
     /// the paper's whole study (1,300 simulations per speed) projected from them.
     Bench {
-        /// Simulations per speed.
-        #[arg(long, default_value_t = 4)]
-        runs: u64,
+        /// Simulations per speed (default: one per lane of every thread, as the study
+        /// keeps them busy).
+        #[arg(long)]
+        runs: Option<u64>,
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Runs advancing together on each thread: 1, 2, 4, 8 or 16 (default: the
+        /// study's choice for the L2 cache).
+        #[arg(long)]
+        lanes: Option<usize>,
         /// Print `{runs_per_minute: {"100", "200", "300"}, projected_study_minutes,
-        /// peak_rss_mb, processing_share: {...}, threads, runs_per_speed}` as JSON.
+        /// peak_rss_mb, processing_share: {...}, threads, lane_width, runs_per_speed}` as
+        /// JSON.
         #[arg(long)]
         json: bool,
     },
@@ -107,6 +113,10 @@ pub struct GenerateArgs {
     /// Also write each simulation's signals (signals/NNNNNNN.csv).
     #[arg(long)]
     keep_signals: bool,
+    /// Runs advancing together on each thread: 1, 2, 4, 8 or 16 (default: chosen for the
+    /// L2 cache); results do not depend on it.
+    #[arg(long)]
+    lanes: Option<usize>,
 }
 
 pub(crate) fn threads(n: Option<usize>) -> Result<usize, CliError> {
@@ -114,6 +124,19 @@ pub(crate) fn threads(n: Option<usize>) -> Result<usize, CliError> {
         Some(0) => Err(CliError::Usage("--threads must be at least 1".into())),
         Some(n) => Ok(n),
         None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+    }
+}
+
+/// `--lanes`: one of the solver's lane widths.
+pub(crate) fn lanes(n: Option<usize>) -> Result<Option<usize>, CliError> {
+    match n {
+        Some(w) if !panhead_interaction_solver::LANE_WIDTHS.contains(&w) => {
+            Err(CliError::Usage(format!(
+                "--lanes {w}: must be one of {:?}",
+                panhead_interaction_solver::LANE_WIDTHS
+            )))
+        }
+        _ => Ok(n),
     }
 }
 
@@ -238,6 +261,7 @@ pub fn run_dataset(cmd: DatasetCommand, out: &mut Out) -> Result<bool, CliError>
                 threads: threads(a.threads)?,
                 shard: shard(a.shard.as_deref())?,
                 keep_signals: a.keep_signals,
+                lanes: lanes(a.lanes)?,
             };
             prepare_dir(&a.out)?;
             let bar = std::io::stderr().is_terminal().then(|| {
@@ -272,14 +296,31 @@ pub fn run_dataset(cmd: DatasetCommand, out: &mut Out) -> Result<bool, CliError>
         DatasetCommand::Bench {
             runs,
             threads: t,
+            lanes: l,
             json,
         } => {
+            let threads = threads(t)?;
+            let scenario = Scenario::preset("sc1").expect("preset");
+            // The study's lane width: that of a dataset of the paper's size.
+            let dofs = panhead_datasets::StudyLine::new(&scenario.setup)?
+                .line()
+                .catenary()
+                .dofs();
+            let lane_width = match lanes(l)? {
+                Some(w) => w,
+                None => panhead_datasets::batch::lane_width(dofs, 1300, threads),
+            };
+            let runs = runs.unwrap_or((threads * lane_width) as u64);
             if runs == 0 || runs > 1000 {
                 return Err(CliError::Usage(format!("--runs {runs}: must be 1 to 1000")));
             }
-            let threads = threads(t)?;
-            let scenario = Scenario::preset("sc1").expect("preset");
-            let b = panhead_datasets::bench(&scenario, &[100.0, 200.0, 300.0], runs, threads)?;
+            let b = panhead_datasets::bench(
+                &scenario,
+                &[100.0, 200.0, 300.0],
+                runs,
+                threads,
+                Some(lane_width),
+            )?;
             // The paper's study: 600 Sc1 + 500 Sc2 + 200 Sc3 simulations at each speed.
             let minutes: f64 = b.iter().map(|s| 1300.0 / s.runs_per_minute).sum();
             let key = |s: &panhead_datasets::SpeedBench| format!("{}", s.speed_kmh);
@@ -299,12 +340,13 @@ pub fn run_dataset(cmd: DatasetCommand, out: &mut Out) -> Result<bool, CliError>
                     "peak_rss_mb": rss,
                     "processing_share": share,
                     "threads": threads,
+                    "lane_width": lane_width,
                     "runs_per_speed": runs,
                 }))?;
             } else {
                 for s in &b {
                     out.line(format_args!(
-                        "{:>4} km/h: {:.2} simulations per minute on {threads} threads ({} runs); SAWP, features and detection {:.1} % of the work",
+                        "{:>4} km/h: {:.2} simulations per minute on {threads} threads of {lane_width} lanes ({} runs); SAWP, features and detection {:.1} % of the work",
                         s.speed_kmh,
                         s.runs_per_minute,
                         s.runs,

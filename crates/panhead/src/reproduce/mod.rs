@@ -14,6 +14,7 @@ mod figures;
 mod plot;
 pub mod profile;
 mod report;
+pub mod verify;
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -50,7 +51,25 @@ pub struct ReproduceArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
+    /// Check the finished study folder DIR instead of making one: its files against its
+    /// `checksums.json`, and `--sample` of its simulations run again against its rows.
+    /// Exit 0 when all match, 1 on a mismatch, 2 when DIR is not a complete study.
+    #[arg(long, value_name = "DIR")]
+    verify: Option<PathBuf>,
+    /// With `--verify`: simulations to run again, spread over every dataset (default 20).
+    #[arg(long, requires = "verify")]
+    sample: Option<usize>,
+    /// With `--verify`: seed of the sample (default 1).
+    #[arg(long, requires = "verify")]
+    seed: Option<u64>,
+    /// With `--verify`: print `{dir, files: [{file, status}], runs: [{dataset, run,
+    /// max_rel_diff, pass}], pass}` as JSON.
+    #[arg(long, requires = "verify")]
+    json: bool,
 }
+
+/// The scenarios of the study, in order.
+pub(crate) const SCENARIOS: [&str; 3] = ["sc1", "sc2", "sc3"];
 
 /// The three models, as the paper names them.
 pub const MODELS: [&str; 3] = ["st_amp", "st_ct", "sa"];
@@ -174,6 +193,16 @@ fn speed_key(v: f64) -> String {
 
 /// Runs `panhead reproduce`.
 pub fn run(args: ReproduceArgs, out: &mut Out) -> Result<bool, CliError> {
+    if let Some(dir) = &args.verify {
+        let threads = crate::data::threads(args.threads)?;
+        let v = verify::verify(
+            dir,
+            args.sample.unwrap_or(20),
+            args.seed.unwrap_or(1),
+            threads,
+        )?;
+        return verify::print(&v, args.json, out);
+    }
     let t0 = Instant::now();
     let profile = match &args.config {
         Some(path) => {
@@ -236,6 +265,8 @@ pub fn run(args: ReproduceArgs, out: &mut Out) -> Result<bool, CliError> {
     let figures_list = drawn.as_ref().map(|v| v.as_slice()).unwrap_or(&[]);
     let text = report::markdown(&profile, &outcomes, &manifests, &timings, figures_list);
     write_file(&dir.join("report.md"), text.as_bytes())?;
+    // Last, so that a folder with checksums is a finished study (`--verify`).
+    verify::write_checksums(&dir, &profile)?;
     report::summary(&profile, &outcomes, &timings, &dir, out)?;
     drawn?;
     Ok(true)
@@ -303,11 +334,11 @@ fn datasets(
     progress.stage(&format!("datasets: {total} simulations"));
     for &speed in &profile.speeds_kmh {
         let mut three = Vec::new();
-        for (sc, count) in [
-            ("sc1", profile.runs.sc1),
-            ("sc2", profile.runs.sc2),
-            ("sc3", profile.runs.sc3),
-        ] {
+        for (sc, count) in
+            SCENARIOS
+                .into_iter()
+                .zip([profile.runs.sc1, profile.runs.sc2, profile.runs.sc3])
+        {
             let mut scenario = Scenario::preset(sc).expect("a preset");
             scenario.setup = profile.setup.clone();
             let spec = DatasetSpec {
@@ -336,6 +367,7 @@ fn datasets(
                     threads,
                     shard: None,
                     keep_signals: false,
+                    lanes: None,
                 },
                 &report,
             )?;
