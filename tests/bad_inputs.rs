@@ -417,6 +417,37 @@ const CASES: &[Case] = &[
         needle: "checksums.json",
         no_output: Some("unfinished/checksums.json"),
     },
+    // A crawling pantograph: the run's steps bounded before its traces are reserved
+    // (these asked for 2.4 GB, or overflowed a capacity).
+    Case {
+        files: &[],
+        args: &["simulate", "--speed", "0.01", "--out", "{d}/slow"],
+        needle: "run steps (duration / dt)",
+        no_output: Some("slow/summary.json"),
+    },
+    Case {
+        files: &[],
+        args: &["simulate", "--speed", "1e-300", "--out", "{d}/slower"],
+        needle: "at most 1000000",
+        no_output: Some("slower/summary.json"),
+    },
+    Case {
+        files: &[],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "sc1",
+            "--speed",
+            "0.01",
+            "--count",
+            "2",
+            "--out",
+            "{d}/slowds",
+        ],
+        needle: "run steps (duration / dt)",
+        no_output: Some("slowds/table3.csv"),
+    },
 ];
 
 fn expand(arg: &str, d: &Path) -> String {

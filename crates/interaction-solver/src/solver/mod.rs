@@ -274,6 +274,12 @@ impl<'s> Simulation<'s> {
     }
 }
 
+/// The most time steps one run may take: 250 s at the default Δt = 0.25 ms, over twice the
+/// longest run the method needs (the paper's 770 m line at 40 km/h, 69 s), and about
+/// 0.4 GB of traces for the flexible-strip pantograph. A slower or longer run is refused
+/// before anything is allocated.
+pub const MAX_RUN_STEPS: usize = 1_000_000;
+
 /// How many runs [`Simulation::run_batch`] advances together.
 pub const LANES: usize = 8;
 
