@@ -60,7 +60,8 @@ pub fn lane_width(dofs: usize, count: usize, threads: usize) -> usize {
 
 /// Runs the `count` simulations `draw(0..count)` of `setup` and hands each result to
 /// `consume(k, draw, result)` on the thread that processed it, as runs finish (in no
-/// fixed order). After the first error no new run starts, and that error is returned.
+/// fixed order). After the first error no new run starts, and the error of the lowest
+/// run that failed is returned.
 pub fn simulate_all(
     setup: &StudySetup,
     faulty_threshold: f64,
@@ -80,7 +81,16 @@ pub fn simulate_all(
     };
     let next = AtomicUsize::new(0);
     let failed = AtomicBool::new(false);
-    let error: Mutex<Option<DatasetError>> = Mutex::new(None);
+    // The error of the lowest run that failed (every run taken is prepared, so that one
+    // is the same whatever the threads); one from a running batch ranks last.
+    let error: Mutex<Option<(usize, DatasetError)>> = Mutex::new(None);
+    let fail = |k: usize, e: DatasetError| {
+        failed.store(true, Ordering::Relaxed);
+        let mut slot = error.lock().expect("error lock");
+        if slot.as_ref().map_or(true, |(at, _)| k < *at) {
+            *slot = Some((k, e));
+        }
+    };
     let processing = Mutex::new(0.0);
     let work = || -> Result<(), DatasetError> {
         let mut jobs = std::iter::from_fn(|| {
@@ -88,30 +98,41 @@ pub fn simulate_all(
                 return None;
             }
             let k = next.fetch_add(1, Ordering::Relaxed);
-            (k < count).then(|| StudyRun::new(&study, setup, k, draw(k)?))
+            if k >= count {
+                return None;
+            }
+            match draw(k).and_then(|d| StudyRun::new(&study, setup, k, d)) {
+                Ok(run) => Some(Ok(run)),
+                Err(e) => {
+                    fail(k, e);
+                    None
+                }
+            }
         });
         let mut spent = 0.0;
         let result = sim.run_stream(lanes, &mut jobs, &mut |run: StudyRun<'_>, out| {
             let t = std::time::Instant::now();
-            let r = process(setup, line, &run, out, faulty_threshold, options.keep_run)?;
-            consume(run.tag, run.draw, r)?;
+            let tag = run.tag;
+            let r = process(setup, line, &run, out, faulty_threshold, options.keep_run)
+                .and_then(|r| consume(tag, run.draw, r));
             spent += t.elapsed().as_secs_f64();
-            Ok(())
+            r.map_err(|e| {
+                fail(tag, e);
+                DatasetError::Interrupted
+            })
         });
         *processing.lock().expect("processing lock") += spent;
         result
     };
     std::thread::scope(|scope| {
         for _ in 0..threads {
-            scope.spawn(|| {
-                if let Err(e) = work() {
-                    failed.store(true, Ordering::Relaxed);
-                    error.lock().expect("error lock").get_or_insert(e);
-                }
+            scope.spawn(|| match work() {
+                Ok(()) | Err(DatasetError::Interrupted) => {}
+                Err(e) => fail(usize::MAX, e),
             });
         }
     });
-    if let Some(e) = error.into_inner().expect("error lock") {
+    if let Some((_, e)) = error.into_inner().expect("error lock") {
         return Err(e);
     }
     Ok(BatchStats {
@@ -121,4 +142,40 @@ pub fn simulate_all(
         wall_seconds: t0.elapsed().as_secs_f64(),
         processing_seconds: processing.into_inner().expect("processing lock"),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simulation::RunConfig;
+
+    #[test]
+    fn the_lowest_failing_run_names_the_error_whatever_the_threads() {
+        // Runs 1 and 3 fail, the others run (a 3-span line); run 1's error is returned.
+        let mut run = RunConfig::default();
+        run.setup.line.catenary.geometry.spans = 3;
+        let draw = run.draw().unwrap();
+        for threads in [1, 2] {
+            let err = simulate_all(
+                &run.setup,
+                0.05,
+                5,
+                &|k| match k {
+                    1 | 3 => Err(DatasetError::Parse(format!("run {k} refused"))),
+                    _ => Ok(draw.clone()),
+                },
+                &BatchOptions {
+                    threads,
+                    lanes: Some(2),
+                    keep_run: false,
+                },
+                &|_, _, _| Ok(()),
+            )
+            .unwrap_err();
+            assert!(
+                err.to_string().contains("run 1 refused"),
+                "{threads}: {err}"
+            );
+        }
+    }
 }

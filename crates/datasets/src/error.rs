@@ -4,6 +4,10 @@
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum DatasetError {
+    /// Work stopped because another run of the same call failed (that run's error is the
+    /// one returned; this one only travels inside).
+    #[error("stopped: another run failed")]
+    Interrupted,
     /// The catenary model rejected its input.
     #[error(transparent)]
     Ocl(#[from] panhead_ocl_model::OclError),

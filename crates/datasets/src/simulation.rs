@@ -336,6 +336,7 @@ impl<'p> StudyRun<'p> {
             .clone()
             .unwrap_or_else(|| SpeedProfile::constant(c.speed_kmh));
         let duration = line.duration_of(&speed.trajectory(line.run_start())?, lead);
+        panhead_interaction_solver::check_run_steps(duration, setup.integration.dt)?;
         let pantographs = vec![PantographRun {
             model: &study.panto,
             start: line.run_start(),

@@ -74,21 +74,7 @@ impl Simulation<'_> {
         crate::error::check_min("duration", job.duration(), 0.0, false)?;
         let p = self.params;
         // The traces are reserved for the whole run: bound it before anything is spent.
-        let steps = job.duration() / p.dt;
-        if !(steps <= super::MAX_RUN_STEPS as f64) {
-            return Err(SolverError::InvalidParameter {
-                field: "run steps (duration / dt)".into(),
-                value: steps,
-                allowed: format!(
-                    "at most {} ({:.0} s at dt = {} s): a pantograph this slow over this \
-                     line would hold more than {:.1} GB of traces",
-                    super::MAX_RUN_STEPS,
-                    super::MAX_RUN_STEPS as f64 * p.dt,
-                    p.dt,
-                    super::MAX_RUN_STEPS as f64 * 400.0 / 1e9
-                ),
-            });
-        }
+        super::check_run_steps(job.duration(), p.dt)?;
         let lateral = |x: f64| job.lateral(x);
         let wear = |x: f64| job.wear(x);
         let geometry = LineGeometry {

@@ -280,6 +280,26 @@ impl<'s> Simulation<'s> {
 /// before anything is allocated.
 pub const MAX_RUN_STEPS: usize = 1_000_000;
 
+/// The steps of a run of `duration` (s) at time step `dt` (s), refused by name above
+/// [`MAX_RUN_STEPS`] (checked by every run before it allocates; callers that prepare
+/// many runs may check theirs first, to name the run).
+pub fn check_run_steps(duration: f64, dt: f64) -> Result<usize, SolverError> {
+    let steps = duration / dt;
+    if !(steps <= MAX_RUN_STEPS as f64) {
+        return Err(SolverError::InvalidParameter {
+            field: "run steps (duration / dt)".into(),
+            value: steps,
+            allowed: format!(
+                "at most {MAX_RUN_STEPS} ({:.0} s at dt = {dt} s): a pantograph this slow \
+                 over this line would hold more than {:.1} GB of traces",
+                MAX_RUN_STEPS as f64 * dt,
+                MAX_RUN_STEPS as f64 * 400.0 / 1e9
+            ),
+        });
+    }
+    Ok(steps.round() as usize)
+}
+
 /// How many runs [`Simulation::run_batch`] advances together.
 pub const LANES: usize = 8;
 
