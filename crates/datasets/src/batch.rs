@@ -161,7 +161,13 @@ mod tests {
                 0.05,
                 5,
                 &|k| match k {
-                    1 | 3 => Err(DatasetError::Parse(format!("run {k} refused"))),
+                    // Run 1 fails after run 3 has failed (on the other thread, or after
+                    // it on this one): the first error in time is not the one returned.
+                    1 => {
+                        std::thread::sleep(std::time::Duration::from_millis(300));
+                        Err(DatasetError::Parse("run 1 refused".into()))
+                    }
+                    3 => Err(DatasetError::Parse("run 3 refused".into())),
                     _ => Ok(draw.clone()),
                 },
                 &BatchOptions {

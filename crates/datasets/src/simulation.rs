@@ -216,27 +216,13 @@ pub fn simulate(
     faulty_threshold: f64,
     keep_run: bool,
 ) -> Result<SimulationResult, DatasetError> {
-    let result = std::sync::Mutex::new(None);
-    let options = crate::batch::BatchOptions {
-        threads: 1,
-        lanes: Some(1),
-        keep_run,
-    };
-    crate::batch::simulate_all(
+    simulate_on(
+        &StudyLine::new(setup)?,
         setup,
+        draw,
         faulty_threshold,
-        1,
-        &|_| Ok(draw.clone()),
-        &options,
-        &|_, _, r| {
-            *result.lock().expect("result lock") = Some(r);
-            Ok(())
-        },
-    )?;
-    Ok(result
-        .into_inner()
-        .expect("result lock")
-        .expect("one simulation"))
+        keep_run,
+    )
 }
 
 /// [`simulate`] the way it was done before runs shared a line: the line assembled and
@@ -253,17 +239,30 @@ pub fn simulate_installed(
         panto: FlexiblePantograph::new(&setup.pantograph)?,
         nominal: false,
     };
+    simulate_on(&study, setup, draw, faulty_threshold, keep_run)
+}
+
+/// One simulation of `draw` on `study`'s line, run alone and processed.
+fn simulate_on(
+    study: &StudyLine,
+    setup: &StudySetup,
+    draw: &SimulationDraw,
+    faulty_threshold: f64,
+    keep_run: bool,
+) -> Result<SimulationResult, DatasetError> {
     let sim =
         panhead_interaction_solver::Simulation::new(study.line.catenary(), setup.integration)?;
-    let run = StudyRun::new(&study, setup, 0, draw.clone())?;
-    let out = sim.run(
-        run.pantographs(),
-        &panhead_interaction_solver::LineGeometry {
-            lateral: &|x| run.lateral(x),
-            wear: &|x| run.wear(x),
+    let run = StudyRun::new(study, setup, 0, draw.clone())?;
+    let mut out = None;
+    sim.run_stream(
+        1,
+        &mut std::iter::once(Ok::<_, DatasetError>(&run)),
+        &mut |_, o| {
+            out = Some(o);
+            Ok(())
         },
-        run.duration(),
     )?;
+    let out = out.expect("one run");
     process(setup, &study.line, &run, out, faulty_threshold, keep_run)
 }
 

@@ -360,16 +360,7 @@ impl StructureVariant {
         let supports = catenary.supports();
         let droppers = catenary.droppers();
         sample.check_sizes(supports.len() - 2, droppers.len())?;
-        for (d, dl) in droppers.iter().zip(&sample.dropper_length_offsets) {
-            if !(d.length + dl > 0.0) {
-                return Err(panhead_ocl_model::OclError::InvalidParameter {
-                    field: "dropper_length_offsets".into(),
-                    value: *dl,
-                    allowed: "small enough to keep every dropper longer than zero".into(),
-                }
-                .into());
-            }
-        }
+        panhead_ocl_model::check_dropper_offsets(droppers, &sample.dropper_length_offsets)?;
         let load = supports[1..supports.len() - 1]
             .iter()
             .zip(&sample.mast_height_offsets)

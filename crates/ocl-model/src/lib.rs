@@ -53,5 +53,5 @@ pub use config::CatenaryConfig;
 pub use error::OclError;
 pub use installation::{InstallationConfig, InstallationSample, LineCounts, WearProfile};
 pub use layout::{Layout, Wire, WireMesh};
-pub use model::{Catenary, Dropper, StaticState, Support, WirePoint};
+pub use model::{check_dropper_offsets, Catenary, Dropper, StaticState, Support, WirePoint};
 pub use stagger::{StaggerConfig, StaggerGeometry, SteadyArmOffset};

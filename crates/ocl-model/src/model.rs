@@ -160,15 +160,9 @@ impl Catenary {
             for (sup, dh) in supports[1..last].iter_mut().zip(&s.mast_height_offsets) {
                 sup.mw_rest_height += dh;
             }
+            check_dropper_offsets(&droppers, &s.dropper_length_offsets)?;
             for (d, dl) in droppers.iter_mut().zip(&s.dropper_length_offsets) {
                 d.length += dl;
-                if d.length.is_nan() || d.length <= 0.0 {
-                    return Err(OclError::InvalidParameter {
-                        field: "dropper_length_offsets".into(),
-                        value: *dl,
-                        allowed: "small enough to keep every dropper longer than zero".into(),
-                    });
-                }
             }
         }
         let (k_base, mass, f_base) = assemble(config, &layout, &droppers, &supports);
@@ -353,6 +347,23 @@ impl Catenary {
     /// Factorisation of `K_c` (all droppers taut), e.g. for linear static solves.
     pub fn factor_stiffness(&self) -> Result<BandedCholesky, OclError> {
         self.stiffness.cholesky()
+    }
+}
+
+/// Checks that every dropper of `droppers` stays longer than zero with its installation
+/// offset `offsets` (m) added, naming the offset that does not.
+pub fn check_dropper_offsets(droppers: &[Dropper], offsets: &[f64]) -> Result<(), OclError> {
+    match droppers
+        .iter()
+        .zip(offsets)
+        .find(|(d, dl)| !(d.length + **dl > 0.0))
+    {
+        Some((_, dl)) => Err(OclError::InvalidParameter {
+            field: "dropper_length_offsets".into(),
+            value: *dl,
+            allowed: "small enough to keep every dropper longer than zero".into(),
+        }),
+        None => Ok(()),
     }
 }
 

@@ -140,6 +140,17 @@ fn at_rest_trimmed<const B: usize>(
     moving
 }
 
+/// The lanes whose runs have steps left: index, job and lane.
+fn active<J>(slots: &mut [Option<(J, Lane)>]) -> impl Iterator<Item = (usize, &mut J, &mut Lane)> {
+    slots
+        .iter_mut()
+        .enumerate()
+        .filter_map(|(l, slot)| match slot {
+            Some((job, lane)) if !lane.is_done() => Some((l, job, lane)),
+            _ => None,
+        })
+}
+
 /// Lane `l`'s run, if it has steps left.
 fn lane_of<J>(slots: &[Option<(J, Lane)>], l: usize) -> Option<&Lane> {
     slots[l]
@@ -311,7 +322,9 @@ impl<'r, J: Run, const B: usize> Batch<'r, J, B> {
     /// it stands still (a zero right-hand side and no forces give a zero increment).
     pub fn take(&mut self, l: usize) -> Option<(J, RunOutput)> {
         let (job, lane) = self.slots[l].take()?;
-        for i in lane.touched.clone().chain(lane.moving.clone()) {
+        // Its state is nonzero only on rows it touched, or, before its first step, on the
+        // rows of its initial forces (`moving`).
+        for i in cover(lane.touched.clone(), lane.moving.clone()) {
             self.s[i][l] = 0.0;
             self.pm[i][l] = 0.0;
         }
@@ -363,7 +376,7 @@ impl<'r, J: Run, const B: usize> Batch<'r, J, B> {
         let observed = observed.as_slice();
         let (a0, a1, a2, dt, n) = (self.a0, self.a1, self.a2, self.dt, self.n);
         let (pad, reach, rest, two_dt) = (self.pad, self.reach, self.rest, self.two_dt);
-        for (job, lane) in slots.iter_mut().flatten().filter(|(_, l)| !l.is_done()) {
+        for (_, job, lane) in active(slots) {
             let t = lane.next_time(dt);
             lane.update_contacts(sim.structure, job, t)?;
         }
@@ -381,7 +394,7 @@ impl<'r, J: Run, const B: usize> Batch<'r, J, B> {
         // Each lane solves its moving rows and its known forces, plus the reach; the
         // passes cover them all.
         let mut solve = 0..0;
-        for (_, lane) in slots.iter_mut().flatten().filter(|(_, l)| !l.is_done()) {
+        for (_, _, lane) in active(slots) {
             let loaded = lane
                 .f_prev
                 .iter()
@@ -414,10 +427,7 @@ impl<'r, J: Run, const B: usize> Batch<'r, J, B> {
             std::array::from_fn::<f64, B, _>(|l| e0[l] + (dt_[l] - db[l]))
         }));
         let mut all_touched = solve.clone();
-        for (l, slot) in slots.iter_mut().enumerate() {
-            let Some((job, lane)) = slot.as_mut().filter(|(_, lane)| !lane.is_done()) else {
-                continue;
-            };
+        for (l, job, lane) in active(slots) {
             let t = lane.next_time(dt);
             lane.touched = lane.solve.clone();
             // The contacts are taken out of the lane for the step (no copy) so that the
@@ -536,10 +546,7 @@ impl<'r, J: Run, const B: usize> Batch<'r, J, B> {
         let keep = Keep::<B>::new(|l| lane_of(slots, l).map(|lane| lane.touched.clone()));
         keep.zero_outside(s, all_touched.clone(), 0);
         keep.zero_outside(pm, all_touched, 0);
-        for (l, slot) in slots.iter_mut().enumerate() {
-            let Some((_, lane)) = slot.as_mut().filter(|(_, lane)| !lane.is_done()) else {
-                continue;
-            };
+        for (l, _, lane) in active(slots) {
             lane.out.stats.rows_updated += lane.touched.len();
             for &(d, f) in lane.f_prev.iter().chain(&lane.f_old) {
                 s[d][l] += sim.dense.force_share(f);
@@ -566,23 +573,18 @@ impl<'r, J: Run, const B: usize> Batch<'r, J, B> {
                 ep[l] = e1;
             }
         }
-        for (l, slot) in slots.iter_mut().enumerate() {
-            let Some((job, lane)) = slot.as_mut().filter(|(_, lane)| !lane.is_done()) else {
-                continue;
-            };
+        for (l, job, lane) in active(slots) {
             let t = lane.next_time(dt);
             if let Some(e) = energy.as_mut() {
-                let f_const = lane.f_const.take();
                 e.step(
                     l,
                     &delta[pad..pad + n],
                     q,
-                    f_const.as_deref().unwrap_or(&sim.f_const),
+                    &sim.f_const,
                     sim.structure,
                     a1,
                     lane,
                 );
-                lane.f_const = f_const;
             }
             lane.record(job, |i| q[i][l], sim.statics.rest(), observed, t)?;
             lane.step += 1;

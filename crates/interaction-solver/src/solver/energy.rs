@@ -40,7 +40,8 @@ impl<const B: usize> Energy<B> {
     }
 
     /// Books lane `l`'s step: `delta` = q_{n+1} − q_n, `q` = q_{n+1}; the lane's sparse
-    /// forces f_n (`f_old`) and f_{n+1} (`f_prev`), its constant load `f_const`.
+    /// forces f_n (`f_old`) and f_{n+1} (`f_prev`), its constant load (its own under a
+    /// variant, else the structure's `f_const`).
     #[allow(clippy::too_many_arguments)]
     pub fn step(
         &mut self,
@@ -73,6 +74,7 @@ impl<const B: usize> Energy<B> {
             .zip(&d)
             .map(|(a, b)| a - 0.5 * b)
             .collect();
+        let f_const = lane.f_const.as_deref().unwrap_or(f_const);
         self.change[l] += 0.5 * dot(&sv, &mdv) + dot(&qm, &kd) - dot(f_const, &d);
         // The sparse forces are held less the droppers' constant `phi`, whose work over
         // the step is φ·δ.

@@ -74,7 +74,7 @@ impl Simulation<'_> {
         crate::error::check_min("duration", job.duration(), 0.0, false)?;
         let p = self.params;
         // The traces are reserved for the whole run: bound it before anything is spent.
-        super::check_run_steps(job.duration(), p.dt)?;
+        let steps = super::check_run_steps(job.duration(), p.dt)?;
         let lateral = |x: f64| job.lateral(x);
         let wear = |x: f64| job.wear(x);
         let geometry = LineGeometry {
@@ -102,7 +102,6 @@ impl Simulation<'_> {
             Some(v) => v.members().to_vec(),
             None => self.droppers.clone(),
         };
-        let steps = (job.duration() / p.dt).round() as usize;
         let q0 = start.q;
         let slack: Vec<bool> = members.iter().map(|d| d.elongation(&q0) < 0.0).collect();
         // The initial forces are f_0 of the first step.
