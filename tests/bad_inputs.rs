@@ -141,7 +141,7 @@ const CASES: &[Case] = &[
             "--out",
             "{d}/sig.txt",
         ],
-        needle: "is the input file",
+        needle: "is the input --input",
         no_output: None,
     },
     // Destinations checked before long work.
@@ -540,6 +540,50 @@ fn a_closed_stdout_is_not_a_crash() {
     }
 }
 
+/// With stdout and stderr both gone (a reader of `2>&1 | head` that went away), the
+/// progress and the error message are lost, never a panic: the exit code still says it.
+#[test]
+fn a_closed_stderr_is_not_a_crash() {
+    let d = scratch();
+    let fixture = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/");
+    let study = d.join("closed-stderr-study");
+    let runs: Vec<(Vec<String>, i32)> = vec![
+        (
+            vec![
+                "reproduce".into(),
+                "--config".into(),
+                format!("{fixture}tiny_reproduce.toml"),
+                "--out".into(),
+                study.to_string_lossy().into(),
+            ],
+            0,
+        ),
+        (
+            vec![
+                "infer".into(),
+                "--recording".into(),
+                d.join("no-such.csv").to_string_lossy().into(),
+                "--models".into(),
+                d.to_string_lossy().into(),
+            ],
+            2,
+        ),
+    ];
+    for (args, code) in runs {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_panhead"))
+            .args(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        drop(child.stderr.take());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(code), "{args:?}");
+    }
+    assert!(study.join("checksums.json").is_file());
+}
+
 /// A model file of an older format is refused on load, naming the file (the check of a
 /// file whose parts disagree is in `crates/ml/tests/models.rs`).
 #[test]
@@ -737,6 +781,14 @@ fn bad_recordings_are_clear_errors() {
             &[],
             "needs the sidecar",
         ),
+        (
+            "twice.csv",
+            recording(2000, 1000.0, &fine)
+                .replacen(",acc_trailing_left", ",x_m", 1)
+                .into_bytes(),
+            &[],
+            "column \"x_m\" appears more than once",
+        ),
     ];
     let mut failures = Vec::new();
     for (name, content, extra, needle) in &cases {
@@ -768,6 +820,44 @@ fn bad_recordings_are_clear_errors() {
                 o.status.code()
             ));
         }
+    }
+    // An output that is an input, or lies in the models folder: refused, the input kept.
+    let rec = d.join("kept.csv");
+    let text = recording(2000, 1000.0, &fine);
+    std::fs::write(&rec, &text).unwrap();
+    let r = rec.to_string_lossy().to_string();
+    let profile = models.join("profile.json");
+    let p = profile.to_string_lossy().to_string();
+    let dotted = format!("{}/./kept.csv", d.display());
+    for (out, needle) in [
+        (r.as_str(), "is the input --recording"),
+        (dotted.as_str(), "is the input --recording"),
+        (p.as_str(), "lies inside the input --models"),
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_panhead"))
+            .args([
+                "infer",
+                "--models",
+                models.to_str().unwrap(),
+                "--recording",
+                &r,
+                "--out",
+                out,
+            ])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        if o.status.code() != Some(2) || !err.contains(needle) {
+            failures.push(format!(
+                "--out {out}: exit {:?}, stderr {err:?}",
+                o.status.code()
+            ));
+        }
+    }
+    if std::fs::read_to_string(&rec).unwrap() != text
+        || std::fs::read_to_string(&profile).unwrap() != "{}"
+    {
+        failures.push("an input was written over".into());
     }
     // A folder that `panhead reproduce` did not make.
     let o = Command::new(env!("CARGO_BIN_EXE_panhead"))

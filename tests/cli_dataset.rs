@@ -403,3 +403,68 @@ print("ok")
         String::from_utf8_lossy(&o.stderr)
     );
 }
+
+/// Only files named and shaped as records count: strays in `runs/` are ignored and
+/// reported, a record of another dataset is refused by `generate` (even where the folder
+/// has no manifest) and by `merge` (in its OUT).
+#[test]
+fn strays_and_foreign_records_are_not_counted_as_work() {
+    let a = scratch("strays-a");
+    ok(&generate(&a, &[]));
+    for stray in ["notes.json", "12.json", "0000001.json.bak"] {
+        std::fs::write(a.join("runs").join(stray), "{}").unwrap();
+    }
+    let o = panhead(&["dataset", "info", a.to_str().unwrap(), "--json"]);
+    ok(&o);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["done"], 6, "{v}");
+    assert_eq!(v["complete"], true, "{v}");
+    assert_eq!(v["ignored"].as_array().map(Vec::len), Some(3), "{v}");
+    // One run of another seed, its record laid in a folder without a manifest.
+    let b = scratch("strays-b");
+    let scenario = fixture("tiny_scenario.toml");
+    ok(&panhead(&[
+        "dataset",
+        "generate",
+        "--scenario",
+        &scenario,
+        "--speed",
+        "300",
+        "--count",
+        "1",
+        "--seed",
+        "8",
+        "--out",
+        b.to_str().unwrap(),
+    ]));
+    let foreign = std::fs::read(b.join("runs/0000000.json")).unwrap();
+    let f = scratch("strays-foreign");
+    std::fs::create_dir_all(f.join("runs")).unwrap();
+    std::fs::write(f.join("runs/0000000.json"), &foreign).unwrap();
+    let o = generate(&f, &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("0000000.json") && err.contains("belongs to another dataset"),
+        "{err}"
+    );
+    assert!(!f.join("table3.csv").exists());
+    // A merge into a folder that already holds that record.
+    let m = scratch("strays-merge");
+    std::fs::create_dir_all(m.join("runs")).unwrap();
+    std::fs::write(m.join("runs/0000000.json"), &foreign).unwrap();
+    let o = panhead(&["dataset", "merge", m.to_str().unwrap(), a.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("is not the merged shards' record"), "{err}");
+    // A merge whose output is one of its shards.
+    let o = panhead(&[
+        "dataset",
+        "merge",
+        a.join("sub").to_str().unwrap(),
+        a.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("lies inside the input shard"), "{err}");
+}

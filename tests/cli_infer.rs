@@ -137,5 +137,25 @@ fn a_variable_speed_recording_is_diagnosed() {
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("section 0: 27.5–192.5 m"), "{text}");
     assert!(text.contains("p_faulty"), "{text}");
+    // A models folder whose st_amp file holds the st_ct model is refused, naming it.
+    let models = study.join("models");
+    let (amp, ct) = (
+        models.join("st_amp_300.model.json"),
+        models.join("st_ct_300.model.json"),
+    );
+    std::fs::copy(&ct, &amp).unwrap();
+    let o = panhead(&[
+        "infer",
+        "--models",
+        s(&study),
+        "--recording",
+        s(&run.join("signals.csv")),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("st_amp_300.model.json") && err.contains("target \"st_ct\""),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::batch::BatchOptions;
 use crate::error::DatasetError;
-use crate::scenario::{Conditions, Scenario, SimulationDraw};
+use crate::scenario::{simulation_seed, Conditions, Scenario, SimulationDraw};
 use crate::simulation::{
     table3_names, table4_feature_names, ArmTruth, Detection, SimulationResult,
 };
@@ -246,6 +246,18 @@ fn record_path(dir: &Path, index: u64) -> PathBuf {
     dir.join("runs").join(format!("{index:07}.json"))
 }
 
+/// The one record-name rule: the index of a file named as [`record_path`] names records
+/// (`0000042.json`: the index in at least seven digits, no other zeros in front); `None`
+/// for any other name.
+fn record_index(name: &str) -> Option<u64> {
+    let digits = name.strip_suffix(".json")?;
+    if digits.len() < 7 || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    let index: u64 = digits.parse().ok()?;
+    (format!("{index:07}") == digits).then_some(index)
+}
+
 fn read_manifest(dir: &Path) -> Result<Option<Manifest>, DatasetError> {
     let path = dir.join("manifest.json");
     match fs::read_to_string(&path) {
@@ -260,12 +272,24 @@ fn read_manifest(dir: &Path) -> Result<Option<Manifest>, DatasetError> {
     }
 }
 
-/// Reads the finished records of a folder, by index; removes temporary files left by a
-/// killed generation (they were never finished); a record that does not parse is an
-/// error naming it.
-fn read_records(dir: &Path) -> Result<BTreeMap<u64, RunRecord>, DatasetError> {
+/// What a folder's `runs/` holds.
+struct Runs {
+    /// The finished records, by index.
+    records: BTreeMap<u64, RunRecord>,
+    /// Files whose names are not records' (ignored; `dataset info` reports them).
+    strays: Vec<PathBuf>,
+}
+
+/// Reads the finished records of a folder, by index; with `clean`, removes temporary
+/// files left by a killed generation (they were never finished). A file named as a record
+/// that does not parse, or holds another index, is an error naming it; a file named
+/// otherwise is no record and is set aside.
+fn read_runs(dir: &Path, clean: bool) -> Result<Runs, DatasetError> {
     let runs = dir.join("runs");
-    let mut out = BTreeMap::new();
+    let mut out = Runs {
+        records: BTreeMap::new(),
+        strays: Vec::new(),
+    };
     let entries = match fs::read_dir(&runs) {
         Ok(e) => e,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(out),
@@ -278,23 +302,56 @@ fn read_records(dir: &Path) -> Result<BTreeMap<u64, RunRecord>, DatasetError> {
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
         if name.ends_with(".tmp") {
-            fs::remove_file(&path).map_err(io(&path))?;
+            if clean {
+                fs::remove_file(&path).map_err(io(&path))?;
+            }
             continue;
         }
+        let Some(index) = record_index(&name).filter(|_| path.is_file()) else {
+            out.strays.push(path);
+            continue;
+        };
         let text = fs::read_to_string(&path).map_err(io(&path))?;
         let r: RunRecord = serde_json::from_str(&text).map_err(|e| DatasetError::Corrupt {
             path: path.clone(),
             message: format!("{e}; delete it to rerun that simulation"),
         })?;
-        if record_path(dir, r.conditions.index) != path {
+        if r.conditions.index != index {
             return Err(DatasetError::Corrupt {
                 path,
                 message: format!("holds simulation {}", r.conditions.index),
             });
         }
-        out.insert(r.conditions.index, r);
+        out.records.insert(index, r);
     }
+    out.strays.sort();
     Ok(out)
+}
+
+fn read_records(dir: &Path) -> Result<BTreeMap<u64, RunRecord>, DatasetError> {
+    Ok(read_runs(dir, true)?.records)
+}
+
+/// Refuses a record that is not the draw `spec` makes for its index (a record of another
+/// seed, scenario or speed left in the folder): its seed is the draw's identity.
+fn check_records_belong(
+    dir: &Path,
+    spec: &DatasetSpec,
+    records: &BTreeMap<u64, RunRecord>,
+) -> Result<(), DatasetError> {
+    for (&i, r) in records {
+        let seed = simulation_seed(spec.seed, &spec.scenario.name, spec.speed_kmh, i);
+        if r.conditions.seed != seed {
+            return Err(DatasetError::Corrupt {
+                path: record_path(dir, i),
+                message: format!(
+                    "simulation seed {} is not this dataset's ({seed}: scenario {:?} at {} km/h, seed {}); it belongs to another dataset: move it away",
+                    r.conditions.seed, spec.scenario.name, spec.speed_kmh, spec.seed
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Options of [`generate`].
@@ -369,6 +426,7 @@ pub fn generate(
         None => write_atomic(&dir.join("manifest.json"), &to_json(&manifest)?)?,
     }
     let done = read_records(dir)?;
+    check_records_belong(dir, spec, &done)?;
     let wanted: Vec<u64> = (0..spec.count)
         .filter(|&i| options.shard.map_or(true, |s| s.holds(i)))
         .collect();
@@ -621,6 +679,15 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<Manifest, DatasetError> {
     if let Some(found) = read_manifest(out)? {
         check_manifest(out, &found, &manifest)?;
     }
+    // What OUT already holds must be what the merge writes there.
+    for (i, r) in read_records(out)? {
+        if records.get(&i) != Some(&r) {
+            return Err(DatasetError::Corrupt {
+                path: record_path(out, i),
+                message: "is not the merged shards' record of this simulation: merge into an empty folder".into(),
+            });
+        }
+    }
     for r in records.values() {
         write_atomic(&record_path(out, r.conditions.index), &to_json(r)?)?;
     }
@@ -628,21 +695,42 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<Manifest, DatasetError> {
     Ok(manifest)
 }
 
-/// A dataset folder's manifest and how many of its simulations are done.
-pub fn info(dir: &Path) -> Result<(Manifest, u64), DatasetError> {
-    let m = read_manifest(dir)?.ok_or_else(|| DatasetError::Corrupt {
+/// What [`info`] finds in a dataset folder.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FolderInfo {
+    /// Its manifest.
+    pub manifest: Manifest,
+    /// Simulations done: records named as records, that parse and are this dataset's.
+    pub done: u64,
+    /// Files in `runs/` that are not records (ignored).
+    pub strays: Vec<PathBuf>,
+}
+
+impl FolderInfo {
+    /// Whether the folder holds the whole dataset (or shard): its manifest says so and
+    /// every simulation's record is there.
+    pub fn complete(&self) -> bool {
+        let wanted = (0..self.manifest.spec.count)
+            .filter(|&i| self.manifest.shard.map_or(true, |s| s.holds(i)))
+            .count() as u64;
+        self.manifest.complete && self.done == wanted
+    }
+}
+
+/// A dataset folder's manifest and how many of its simulations are done; reads, never
+/// changes, the folder.
+pub fn info(dir: &Path) -> Result<FolderInfo, DatasetError> {
+    let manifest = read_manifest(dir)?.ok_or_else(|| DatasetError::Corrupt {
         path: dir.join("manifest.json"),
         message: "missing: not a dataset folder".into(),
     })?;
-    let runs = dir.join("runs");
-    let done = match fs::read_dir(&runs) {
-        Ok(e) => e
-            .filter_map(|e| e.ok())
-            .filter(|e| e.file_name().to_string_lossy().ends_with(".json"))
-            .count() as u64,
-        Err(_) => 0,
-    };
-    Ok((m, done))
+    let runs = read_runs(dir, false)?;
+    check_records_belong(dir, &manifest.spec, &runs.records)?;
+    Ok(FolderInfo {
+        done: runs.records.len() as u64,
+        strays: runs.strays,
+        manifest,
+    })
 }
 
 /// What [`bench()`] measures at one speed.

@@ -52,6 +52,7 @@ pub mod en50318;
 mod error;
 pub mod line;
 pub mod output;
+mod parquet_read;
 mod pool;
 pub mod process;
 pub mod recording;

@@ -192,13 +192,23 @@ pub fn read_columns(
         let mut f = std::fs::File::open(path).map_err(io)?;
         f.read(&mut head).map_err(io)?
     };
-    if head[..n].starts_with(NPY_MAGIC) {
-        read_npy(path, wanted, meta)
+    let columns = if head[..n].starts_with(NPY_MAGIC) {
+        read_npy(path, wanted, meta)?
     } else if head[..n].starts_with(PARQUET_MAGIC) {
-        read_parquet(path, wanted)
+        read_parquet(path, wanted)?
     } else {
-        read_csv(path, wanted)
+        read_csv(path, wanted)?
+    };
+    // A name twice would make the reading depend on which one is taken.
+    for (i, name) in columns.names.iter().enumerate() {
+        if columns.names[..i].contains(name) {
+            return Err(corrupt(
+                path,
+                format!("column {name:?} appears more than once"),
+            ));
+        }
     }
+    Ok(columns)
 }
 
 fn read_csv(path: &Path, wanted: &[&str]) -> Result<Columns, DatasetError> {
@@ -242,60 +252,9 @@ fn read_csv(path: &Path, wanted: &[&str]) -> Result<Columns, DatasetError> {
 }
 
 fn read_parquet(path: &Path, wanted: &[&str]) -> Result<Columns, DatasetError> {
-    use parquet::file::reader::{FileReader, SerializedFileReader};
-    use parquet::record::Field;
-    let pq = |e: parquet::errors::ParquetError| corrupt(path, format!("parquet: {e}"));
-    let file = std::fs::File::open(path).map_err(|source| DatasetError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let reader = SerializedFileReader::new(file).map_err(pq)?;
-    let meta = reader.metadata().file_metadata();
-    let rows = usize::try_from(meta.num_rows()).unwrap_or(usize::MAX);
-    if rows > MAX_ROWS {
-        return Err(corrupt(
-            path,
-            format!("{rows} samples: at most {MAX_ROWS} are read"),
-        ));
-    }
-    let names: Vec<String> = meta
-        .schema_descr()
-        .columns()
-        .iter()
-        .map(|c| c.name().to_string())
-        .collect();
-    let picked: Vec<(usize, String)> = names
-        .iter()
-        .enumerate()
-        .filter(|(_, n)| wanted.contains(&n.as_str()))
-        .map(|(i, n)| (i, n.clone()))
-        .collect();
-    let mut values = vec![Vec::with_capacity(rows); picked.len()];
-    for (r, row) in reader.get_row_iter(None).map_err(pq)?.enumerate() {
-        let row = row.map_err(pq)?;
-        let fields: Vec<&Field> = row.get_column_iter().map(|(_, f)| f).collect();
-        for ((i, name), col) in picked.iter().zip(&mut values) {
-            let v = match fields.get(*i) {
-                Some(Field::Double(v)) => *v,
-                Some(Field::Float(v)) => f64::from(*v),
-                Some(Field::Int(v)) => f64::from(*v),
-                Some(Field::Long(v)) => *v as f64,
-                Some(Field::Null) | None => f64::NAN,
-                Some(other) => {
-                    return Err(at_row(
-                        path,
-                        r + 1,
-                        format!("{name} = {other} is not a number"),
-                    ))
-                }
-            };
-            col.push(v);
-        }
-    }
-    Ok(Columns {
-        names: picked.into_iter().map(|(_, n)| n).collect(),
-        values,
-    })
+    let (names, values) = crate::parquet_read::read_numeric_columns(path, wanted, MAX_ROWS)
+        .map_err(|why| corrupt(path, why))?;
+    Ok(Columns { names, values })
 }
 
 /// The columns of a `.npy` array of float64 or float32: a 1-D array is one column, a 2-D

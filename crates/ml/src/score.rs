@@ -46,6 +46,14 @@ pub fn score(
             allowed: format!("the model's: {:?} target `{}`", model.task, model.target),
         });
     }
+    // One row resampled is that row again: its "interval" would be a point.
+    if data.y.len() < 2 {
+        return Err(MlError::InvalidParameter {
+            field: "data".into(),
+            value: format!("{} row", data.y.len()),
+            allowed: "at least 2 rows (a bootstrap CI95 needs more than one)".into(),
+        });
+    }
     let p = model.predict(&data.x)?;
     let (regression, classification, at) = match data.task {
         Task::Regression => (

@@ -59,6 +59,17 @@ fn score_refuses_another_task_or_target() {
     ));
 }
 
+/// One row resampled is that row again: no interval, so no score.
+#[test]
+fn score_refuses_a_single_row() {
+    let (fit, held) = halves(&common::friedman(200, 0, 0.5, 4));
+    let (_, model) = train(&fit, &small(), &|_| {}).unwrap();
+    let one = held.select(&[0]);
+    let e = score(&model, &one, 500, 1).unwrap_err();
+    assert!(e.to_string().contains("at least 2 rows"), "{e}");
+    assert!(score(&model, &held.select(&[0, 1]), 500, 1).is_ok());
+}
+
 #[test]
 fn permutation_importance_ranks_informative_features_above_noise() {
     // Friedman #1: f0–f4 carry the target, f5 and f6 are noise.

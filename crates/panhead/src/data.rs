@@ -79,7 +79,7 @@ pub enum DatasetCommand {
     Info {
         /// The folder.
         dir: PathBuf,
-        /// Print `{manifest, done}` as JSON.
+        /// Print `{manifest, done, complete, ignored}` as JSON (`ignored`: files in `runs/` that are not records).
         #[arg(long)]
         json: bool,
     },
@@ -289,6 +289,9 @@ pub fn run_dataset(cmd: DatasetCommand, out: &mut Out) -> Result<bool, CliError>
             Ok(true)
         }
         DatasetCommand::Merge { out: dir, dirs } => {
+            for d in &dirs {
+                crate::output::check_output("--out", &dir, &[("shard", d.as_path())])?;
+            }
             let m = merge(&dir, &dirs)?;
             print_info(out, &m, None)?;
             Ok(true)
@@ -360,18 +363,35 @@ pub fn run_dataset(cmd: DatasetCommand, out: &mut Out) -> Result<bool, CliError>
             Ok(true)
         }
         DatasetCommand::Info { dir, json } => {
-            let (m, done) = info(&dir)?;
+            let found = info(&dir)?;
+            let ignored: Vec<String> = found
+                .strays
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect();
             if json {
-                out.json(&json!({"manifest": m, "done": done}))?;
+                out.json(&json!({
+                    "manifest": found.manifest,
+                    "done": found.done,
+                    "complete": found.complete(),
+                    "ignored": ignored,
+                }))?;
             } else {
-                print_info(out, &m, Some(done))?;
+                print_info(out, &found.manifest, Some((found.done, found.complete())))?;
+                if !ignored.is_empty() {
+                    out.line(format_args!(
+                        "ignored {} files in runs/ that are not records: {}",
+                        ignored.len(),
+                        ignored.join(", ")
+                    ))?;
+                }
             }
             Ok(true)
         }
     }
 }
 
-fn print_info(out: &mut Out, m: &Manifest, done: Option<u64>) -> Result<(), CliError> {
+fn print_info(out: &mut Out, m: &Manifest, done: Option<(u64, bool)>) -> Result<(), CliError> {
     let s = &m.spec;
     let shard = m.shard.map_or("all".to_string(), |s| {
         format!("shard {}/{}", s.index, s.count)
@@ -380,10 +400,10 @@ fn print_info(out: &mut Out, m: &Manifest, done: Option<u64>) -> Result<(), CliE
         "scenario {} at {} km/h, {} simulations ({shard}), seed {}, panhead {}",
         s.scenario.name, s.speed_kmh, s.count, s.seed, m.panhead_version
     ))?;
-    if let Some(d) = done {
+    if let Some((d, complete)) = done {
         out.line(format_args!(
             "{d} simulations done{}",
-            if m.complete {
+            if complete {
                 ", complete"
             } else {
                 ", not complete: rerun generate to resume"

@@ -16,7 +16,7 @@ use panhead_datasets::diagnosis::{recording_sections, RecordingSection, SectionL
 use panhead_datasets::table::{Column, Table};
 use panhead_datasets::{table3_names, table4_feature_names, Recording, RecordingColumns};
 use panhead_features::Extremum;
-use panhead_ml::{Features, TrainedModel};
+use panhead_ml::{Features, Task, TrainedModel};
 use serde::Serialize;
 
 use crate::error::{read_text, CliError};
@@ -154,6 +154,11 @@ fn load_speed(models: &Path, speed: f64) -> Result<SpeedModels, CliError> {
     let key = format!("{speed}");
     let model = |name: &str| -> Result<TrainedModel, CliError> {
         let path = models.join(format!("{name}_{key}.model.json"));
+        // The file's name says what it must predict; the model says what it does.
+        let (target, task) = match name {
+            "sa" => ("faulty", Task::Classification),
+            _ => (name, Task::Regression),
+        };
         if !path.exists() {
             return Err(input(
                 &path,
@@ -162,7 +167,17 @@ fn load_speed(models: &Path, speed: f64) -> Result<SpeedModels, CliError> {
                 ),
             ));
         }
-        Ok(TrainedModel::load(&path)?)
+        let m = TrainedModel::load(&path)?;
+        if m.target != target || m.task != task {
+            return Err(input(
+                &path,
+                format!(
+                    "holds a {:?} model of target {:?}, where {name} must be a {task:?} model of {target:?}",
+                    m.task, m.target
+                ),
+            ));
+        }
+        Ok(m)
     };
     let outcome = |name: &str| models.join(format!("{name}_{key}.outcome.json"));
     let rmse = |name: &str| -> Result<f64, CliError> {
@@ -409,12 +424,16 @@ pub fn run(args: InferArgs, out: &mut Out) -> Result<bool, CliError> {
         columns.rename(key.trim(), name.trim())?;
     }
     if let Some(o) = &args.out {
-        if o == &args.recording {
-            return Err(CliError::Usage(
-                "--out must not be the recording itself".into(),
-            ));
+        let mut inputs = vec![
+            ("--recording", args.recording.as_path()),
+            ("--models", args.models.as_path()),
+        ];
+        if let Some(s) = &args.supports {
+            inputs.push(("--supports", s.as_path()));
         }
-        crate::output::check_writable(o)?;
+        let sidecar = panhead_datasets::recording::sidecar_path(&args.recording);
+        inputs.push(("--recording's sidecar", sidecar.as_path()));
+        crate::output::check_output("--out", o, &inputs)?;
     }
     let supports = args
         .supports

@@ -195,7 +195,7 @@ fn main() -> ExitCode {
         // A reader that closed the pipe (`| head`) wanted no more: not an error.
         Err(CliError::Stdout(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            output::note(format_args!("error: {e}"));
             ExitCode::from(2)
         }
     }

@@ -109,7 +109,7 @@ pub fn run(cmd: MlCommand, out: &mut Out) -> Result<bool, CliError> {
         }
         MlCommand::Train { search, save } => {
             // The destination is checked before the search, not after it.
-            crate::output::check_writable(&save)?;
+            crate::output::check_output("--save", &save, &[("--data", search.data.as_path())])?;
             let (data, params) = load(&search)?;
             let (report, model) = with_progress(|p| panhead_ml::train(&data, &params, p))?;
             model.save(&save)?;
@@ -323,6 +323,7 @@ fn print_report(r: &CvReport, as_json: bool, out: &mut Out) -> Result<(), CliErr
 }
 
 fn predict(model: &Path, data: &Path, out: &Path) -> Result<(), CliError> {
+    crate::output::check_output("--out", out, &[("--model", model), ("--data", data)])?;
     let model = TrainedModel::load(model)?;
     let x = Features::from_csv_columns(data, &model.features)?;
     let p = model.predict(&x)?;

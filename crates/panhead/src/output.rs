@@ -39,6 +39,20 @@ impl Out {
     }
 }
 
+/// Writes one line of progress or a message to stderr. A closed or failing stderr is
+/// ignored: a reader that went away is no reason to stop the work or to panic, as
+/// `eprintln!` does.
+pub fn note(args: fmt::Arguments<'_>) {
+    let mut e = io::stderr().lock();
+    let _ = e.write_fmt(args).and_then(|()| e.write_all(b"\n"));
+}
+
+/// [`note`] without the newline (a progress line redrawn with `\r`).
+pub fn note_inline(args: fmt::Arguments<'_>) {
+    let mut e = io::stderr().lock();
+    let _ = e.write_fmt(args).and_then(|()| e.flush());
+}
+
 /// Writes `bytes` to `path` through a temporary name in the same folder and a rename, so
 /// an interrupted write never leaves a partial file.
 pub fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
@@ -62,4 +76,48 @@ pub fn check_writable(path: &std::path::Path) -> Result<(), CliError> {
             ),
         })
     }
+}
+
+/// The one guard against writing over what a command reads: refuses the output `out`
+/// (given as flag `flag`) when it is one of the `inputs` (`(flag, path)`) or lies inside
+/// an input folder. Paths are compared canonical, so `./r.csv`, `r.csv` and a link to it
+/// are the same file; an output that does not exist yet is its folder's canonical path
+/// and its name. Then checks that `out`'s folder exists ([`check_writable`]).
+pub fn check_output(
+    flag: &str,
+    out: &std::path::Path,
+    inputs: &[(&str, &std::path::Path)],
+) -> Result<(), CliError> {
+    check_writable(out)?;
+    let target = out.canonicalize().ok().or_else(|| {
+        let name = out.file_name()?;
+        let dir = match out.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => std::path::Path::new("."),
+        };
+        dir.canonicalize().ok().map(|d| d.join(name))
+    });
+    let Some(target) = target else {
+        return Ok(());
+    };
+    for (input_flag, input) in inputs {
+        let Ok(input_path) = input.canonicalize() else {
+            continue;
+        };
+        let clash = if target == input_path {
+            Some("is")
+        } else if input_path.is_dir() && target.starts_with(&input_path) {
+            Some("lies inside")
+        } else {
+            None
+        };
+        if let Some(how) = clash {
+            return Err(CliError::Usage(format!(
+                "{flag} {} {how} the input {input_flag} {}: choose another output (nothing written)",
+                out.display(),
+                input.display()
+            )));
+        }
+    }
+    Ok(())
 }

@@ -36,17 +36,7 @@ pub fn parse_fraction(s: &str) -> Result<f64, String> {
 
 /// Reads the signal, computes its SAWP over the band and writes one value per sample.
 pub fn run(input: &Path, dt: f64, band: ScaleBand, out: &Path) -> Result<bool, CliError> {
-    let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => false,
-    };
-    if same(input, out) {
-        return Err(CliError::Usage(format!(
-            "--out {} is the input file: choose another output",
-            out.display()
-        )));
-    }
-    crate::output::check_writable(out)?;
+    crate::output::check_output("--out", out, &[("--input", input)])?;
     let x = read_signal(input)?;
     let mut cwt = MorletCwt::new(x.len(), dt, &band, Padding::Minimal)?;
     let sawp = cwt.sawp(&x)?;

@@ -18,9 +18,9 @@ pub fn run(json: bool, out: &mut Out) -> Result<bool, CliError> {
     let tty = std::io::stderr().is_terminal();
     let progress = |done: usize, total: usize| {
         if tty {
-            eprint!("\rruns done: {done}/{total}");
+            crate::output::note_inline(format_args!("\rruns done: {done}/{total}"));
             if done == total {
-                eprintln!();
+                crate::output::note(format_args!(""));
             }
         }
     };

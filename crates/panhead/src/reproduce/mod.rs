@@ -149,7 +149,10 @@ impl Progress {
     }
 
     fn stage(&self, text: &str) {
-        eprintln!("[{}] {text}", clock(self.start.elapsed().as_secs_f64()));
+        crate::output::note(format_args!(
+            "[{}] {text}",
+            clock(self.start.elapsed().as_secs_f64())
+        ));
     }
 
     /// `done` of `total` items; the ETA from the work left (`work_left`, in the units of
@@ -175,10 +178,10 @@ impl Progress {
         } else {
             String::new()
         };
-        eprintln!(
+        crate::output::note(format_args!(
             "[{}] {what}: {done}/{total}{eta}",
             clock(self.start.elapsed().as_secs_f64())
-        );
+        ));
     }
 }
 
