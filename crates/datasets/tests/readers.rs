@@ -161,7 +161,10 @@ fn a_footer_that_claims_more_rows_is_an_error() {
     }
     assert!(patched >= 2, "the footer's row counts were not found");
     let e = read_recording("lying.parquet", &lying, &RecordingMeta::default()).unwrap_err();
-    assert!(e.contains("lying.parquet"), "{e}");
+    assert!(
+        e.contains("lying.parquet") && e.contains("the footer claims 310 rows, the pages hold 300"),
+        "{e}"
+    );
 }
 
 #[test]
