@@ -297,6 +297,10 @@ pub fn train(
     Ok((report, model))
 }
 
+/// A regressor whose out-of-fold RMSE exceeds this many standard deviations of the target
+/// is left out of the leaderboard and the ensembles (reported under `failed`).
+pub const BLOW_UP: f64 = 3.0;
+
 fn model_seed(seed: u64, index: usize) -> u64 {
     seed.wrapping_mul(0x9e37_79b9_7f4a_7c15)
         .wrapping_add(index as u64 + 1)
@@ -350,6 +354,8 @@ fn search(
         })
         .collect();
 
+    let mean = data.y.iter().sum::<f64>() / n as f64;
+    let target_sd = (data.y.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
     let mut scored = Vec::new();
     let mut failed = Vec::new();
     for (m, chunk) in results.chunks(k).enumerate() {
@@ -368,6 +374,19 @@ fn search(
                 Err(e) => error = Some(e.to_string()),
             }
         }
+        let score = metric(task, &data.y, &oof);
+        // A regressor off by more than 3 standard deviations of the target has blown up
+        // (it extrapolates wildly in some fold): a bug of its fit, not a candidate to rank
+        // or to stack.
+        if task == Task::Regression
+            && error.is_none()
+            && target_sd > 0.0
+            && score > BLOW_UP * target_sd
+        {
+            error = Some(format!(
+                "out-of-fold RMSE {score:.4e} is above {BLOW_UP} times the target's standard deviation ({target_sd:.4e}): left out"
+            ));
+        }
         if let Some(e) = error {
             failed.push((names[m].clone(), e));
             continue;
@@ -376,7 +395,7 @@ fn search(
             name: names[m].clone(),
             candidate: Some(m),
             ensemble: None,
-            metric: metric(task, &data.y, &oof),
+            metric: score,
             oof,
             seconds,
         });

@@ -64,7 +64,7 @@ pub mod stack;
 
 pub use automl::{
     cross_validate, train, AutoMlParams, ClassificationMetrics, CvReport, LeaderboardEntry,
-    Progress, RegressionMetrics,
+    Progress, RegressionMetrics, BLOW_UP,
 };
 pub use data::{Dataset, Features, Task};
 pub use error::{MlError, Result};

@@ -16,8 +16,7 @@
 //! | DRF, XRT | feature_fraction | 0.2, 0.33, 0.5, 0.7, 1.0 |
 //! | DRF, XRT | min_samples_leaf | 1, 2, 5, 10 |
 //! | DRF, XRT | max_depth | 8, 16, 32 |
-//! | GLM | alpha | 1e-4, 1e-3, 1e-2, 0.1, 1 |
-//! | GLM | l1_ratio (regression) | 0, 0.25, 0.5, 0.75, 1 |
+//! | GLM | l1_ratio | 0, 0.25, 0.5, 0.75, 1 (the penalty's strength is chosen on its path by inner CV) |
 //! | KNN | k | 3, 5, 10, 20, 40 |
 //! | KNN | distance_weighted | false, true |
 //!
@@ -64,18 +63,22 @@ pub fn presets(task: Task) -> Vec<ModelSpec> {
         Task::Regression => (1.0 / 3.0, 1),
         Task::Classification => (0.4, 2),
     };
-    let glm_l1 = if task == Task::Regression { 0.5 } else { 0.0 };
     vec![
         gbm(300, 0.05, 3, 0.8, 0.8),
         ModelSpec::RandomForest(trees(ff, leaf)),
-        ModelSpec::Glm {
-            alpha: 1e-3,
-            l1_ratio: glm_l1,
-        },
+        // H2O's default GLM: l1 share 0.5 with a lambda search.
+        ModelSpec::GlmPath { l1_ratio: 0.5 },
         ModelSpec::ExtraTrees(trees(ff, leaf)),
         ModelSpec::Knn {
             k: 10,
             distance_weighted: true,
+        },
+        // A nearly unpenalised fit: where the relation is linear and clean (Table 3 at
+        // 100 km/h) it beats the path's inner-CV choice; where it extrapolates wildly it is
+        // left out as a blow-up (`automl::BLOW_UP`).
+        ModelSpec::Glm {
+            alpha: 1e-3,
+            l1_ratio: if task == Task::Regression { 0.5 } else { 0.0 },
         },
         gbm(400, 0.03, 4, 0.8, 0.8),
         gbm(400, 0.05, 2, 0.8, 0.8),
@@ -120,7 +123,7 @@ fn pick<T: Copy>(rng: &mut ChaCha8Rng, values: &[T]) -> T {
     *values.choose(rng).expect("grid lists are not empty")
 }
 
-fn draw(task: Task, rng: &mut ChaCha8Rng) -> ModelSpec {
+fn draw(_task: Task, rng: &mut ChaCha8Rng) -> ModelSpec {
     let tree = |rng: &mut ChaCha8Rng| TreeParams {
         trees: pick(rng, &[50, 100, 200]),
         feature_fraction: pick(rng, &[0.2, 0.33, 0.5, 0.7, 1.0]),
@@ -139,12 +142,8 @@ fn draw(task: Task, rng: &mut ChaCha8Rng) -> ModelSpec {
         }),
         4 => ModelSpec::RandomForest(tree(rng)),
         5 => ModelSpec::ExtraTrees(tree(rng)),
-        6 => ModelSpec::Glm {
-            alpha: pick(rng, &[1e-4, 1e-3, 1e-2, 0.1, 1.0]),
-            l1_ratio: match task {
-                Task::Regression => pick(rng, &[0.0, 0.25, 0.5, 0.75, 1.0]),
-                Task::Classification => 0.0,
-            },
+        6 => ModelSpec::GlmPath {
+            l1_ratio: pick(rng, &[0.0, 0.25, 0.5, 0.75, 1.0]),
         },
         _ => ModelSpec::Knn {
             k: pick(rng, &[3, 5, 10, 20, 40]),

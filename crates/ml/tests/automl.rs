@@ -166,3 +166,31 @@ fn bad_input_gives_clear_errors() {
     .unwrap_err();
     assert!(e.to_string().contains("`folds`"), "{e}");
 }
+
+/// A small wide table (54 training rows per fold, 36 features, as the quick profile's
+/// Table 3): the GLMs choose their penalty on a path and stay sane, and no leaderboard
+/// entry is a blow-up (above 3 standard deviations of the target, see `BLOW_UP`).
+#[test]
+fn small_wide_tables_give_no_blow_ups() {
+    let d = common::friedman(60, 31, 0.5, 3);
+    let mut p = AutoMlParams::default();
+    p.folds = 10;
+    p.max_models = 12;
+    let r = cross_validate(&d, &p, &|_| {}).unwrap();
+    let mean = d.y.iter().sum::<f64>() / d.y.len() as f64;
+    let sd = (d.y.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / d.y.len() as f64).sqrt();
+    for e in &r.leaderboard {
+        assert!(
+            e.metric <= panhead_ml::BLOW_UP * sd,
+            "{}: {} vs sd {sd}",
+            e.model,
+            e.metric
+        );
+    }
+    let glm = r
+        .leaderboard
+        .iter()
+        .find(|e| e.model.starts_with("GLM"))
+        .unwrap();
+    assert!(glm.metric < sd, "{}: {} vs sd {sd}", glm.model, glm.metric);
+}

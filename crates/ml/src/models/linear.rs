@@ -1,4 +1,7 @@
-//! Elastic net (regression) and L2 logistic regression (classification), from smartcore.
+//! Linear models on standardised features: at a fixed penalty, elastic net (regression)
+//! and L2 logistic regression (classification) from smartcore; with the penalty chosen on
+//! a regularisation path by inner cross-validation, glmnet's coordinate descent
+//! ([`super::glmnet`]).
 
 use super::{dense, Standardizer};
 use crate::data::Task;
@@ -7,6 +10,11 @@ use smartcore::linalg::basic::arrays::Array;
 use smartcore::linalg::basic::matrix::DenseMatrix;
 use smartcore::linear::elastic_net::{ElasticNet, ElasticNetParameters};
 use smartcore::linear::logistic_regression::{LogisticRegression, LogisticRegressionParameters};
+
+/// Folds of the inner cross-validation that picks a path's strength.
+pub const INNER_FOLDS: usize = 10;
+/// Strengths on a path.
+pub const PATH_LENGTH: usize = 100;
 
 /// A fitted linear model on standardised features: `η = b + w·z`; the prediction is `η`
 /// (regression) or `1 / (1 + e^−η)` (classification).
@@ -75,6 +83,89 @@ impl LinearFit {
             weights,
             intercept,
             logistic: task == Task::Classification,
+        })
+    }
+
+    /// Fits with the penalty chosen on a path: the strengths from `λ_max` down (100 values
+    /// to `λ_max·10⁻⁴`, or `10⁻²` when there are fewer rows than features), each scored by
+    /// [`INNER_FOLDS`]-fold cross-validation inside the training rows (modulo folds, each
+    /// fold standardised on its own training part), the strength of least mean validation
+    /// loss (squared error, or log loss) refitted on all rows.
+    pub(crate) fn fit_path(
+        task: Task,
+        x: &[f64],
+        cols: usize,
+        y: &[f64],
+        l1_ratio: f64,
+    ) -> Result<Self, String> {
+        use super::glmnet::{gaussian_path, lambda_max, lambdas, logistic_path, PathFit, THRESH};
+        let n = y.len();
+        if n < 2 * INNER_FOLDS.min(n / 2).max(1) || n < 4 {
+            return Err(format!("{n} rows: a regularisation path needs at least 4"));
+        }
+        let logistic = task == Task::Classification;
+        let path = |x: &[f64], y: &[f64], grid: &[f64]| -> (Standardizer, Vec<PathFit>) {
+            let scaling = Standardizer::fit(x, cols);
+            let z = scaling.apply(x);
+            let fits = if logistic {
+                logistic_path(&z, cols, y, l1_ratio, grid, THRESH)
+            } else {
+                gaussian_path(&z, cols, y, l1_ratio, grid, THRESH)
+            };
+            (scaling, fits)
+        };
+        let scaling = Standardizer::fit(x, cols);
+        let z = scaling.apply(x);
+        let ratio = if n > cols { 1e-4 } else { 1e-2 };
+        let grid = lambdas(lambda_max(&z, cols, y, l1_ratio), PATH_LENGTH, ratio);
+        // Mean validation loss per strength, over the inner folds.
+        let folds = INNER_FOLDS.min(n / 2);
+        let mut loss = vec![0.0; grid.len()];
+        for f in 0..folds {
+            let (mut xt, mut yt, mut xv, mut yv) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+            for (i, (row, &t)) in x.chunks_exact(cols).zip(y).enumerate() {
+                if i % folds == f {
+                    xv.extend_from_slice(row);
+                    yv.push(t);
+                } else {
+                    xt.extend_from_slice(row);
+                    yt.push(t);
+                }
+            }
+            let (sc, fits) = path(&xt, &yt, &grid);
+            let zv = sc.apply(&xv);
+            for (k, l) in loss.iter_mut().enumerate() {
+                // Past an early stop the fold keeps its last fit.
+                let fit = &fits[k.min(fits.len() - 1)];
+                *l += if logistic {
+                    super::glmnet::mean_log_loss(&zv, cols, &yv, fit.intercept, &fit.beta)
+                } else {
+                    zv.chunks_exact(cols)
+                        .zip(&yv)
+                        .map(|(row, &t)| {
+                            let e = fit.intercept
+                                + row.iter().zip(&fit.beta).map(|(a, b)| a * b).sum::<f64>();
+                            (t - e).powi(2)
+                        })
+                        .sum::<f64>()
+                        / yv.len() as f64
+                };
+            }
+        }
+        let best = (0..grid.len())
+            .filter(|&k| loss[k].is_finite())
+            .min_by(|&a, &b| loss[a].total_cmp(&loss[b]))
+            .ok_or("no strength of the path gave a finite validation loss")?;
+        let (scaling, fits) = path(x, y, &grid[..=best]);
+        let fit = fits.last().ok_or("an empty path")?;
+        if !fit.beta.iter().all(|w| w.is_finite()) || !fit.intercept.is_finite() {
+            return Err("the path gave non-finite coefficients".into());
+        }
+        Ok(LinearFit {
+            scaling,
+            weights: fit.beta.clone(),
+            intercept: fit.intercept,
+            logistic,
         })
     }
 

@@ -6,13 +6,14 @@
 //! over a leaf or a neighbourhood is a class-1 frequency.
 
 mod gbm;
+pub(crate) mod glmnet;
 mod linear;
 mod neighbours;
 mod tree;
 mod trees;
 
 pub use gbm::GbmFit;
-pub use linear::LinearFit;
+pub use linear::{LinearFit, INNER_FOLDS, PATH_LENGTH};
 pub use neighbours::KnnFit;
 pub use tree::{Node, Rule, Tree};
 pub use trees::TreesFit;
@@ -31,6 +32,13 @@ pub enum ModelSpec {
         /// Penalty strength (> 0 for elastic net; ≥ 0 for logistic).
         alpha: f64,
         /// L1 share of the elastic-net penalty, 0–1 (regression only; 0 for logistic).
+        l1_ratio: f64,
+    },
+    /// Regularised linear model whose penalty is chosen on a regularisation path by
+    /// inner cross-validation (glmnet's coordinate descent; H2O's GLM with `lambda_search`):
+    /// elastic net for regression, penalised logistic regression for classification.
+    GlmPath {
+        /// L1 share of the elastic-net penalty, 0–1 (0 is a ridge, 1 the lasso).
         l1_ratio: f64,
     },
     /// Random forest of CART trees on bootstrap samples (smartcore).
@@ -86,7 +94,7 @@ impl ModelSpec {
     /// The family's name, as in leaderboards (`GLM`, `DRF`, `XRT`, `GBM`, `KNN`, after H2O).
     pub fn family(&self) -> &'static str {
         match self {
-            ModelSpec::Glm { .. } => "GLM",
+            ModelSpec::Glm { .. } | ModelSpec::GlmPath { .. } => "GLM",
             ModelSpec::RandomForest(_) => "DRF",
             ModelSpec::ExtraTrees(_) => "XRT",
             ModelSpec::Gbm(_) => "GBM",
@@ -107,6 +115,7 @@ impl ModelSpec {
                 };
                 range("glm.l1_ratio", l1_ratio, 0.0, max_l1)
             }
+            ModelSpec::GlmPath { l1_ratio } => range("glm.l1_ratio", l1_ratio, 0.0, 1.0),
             ModelSpec::RandomForest(p) | ModelSpec::ExtraTrees(p) => {
                 range("trees", p.trees as f64, 1.0, 5000.0)?;
                 range("feature_fraction", p.feature_fraction, 1e-9, 1.0)?;
@@ -136,6 +145,9 @@ impl ModelSpec {
         Ok(match self {
             ModelSpec::Glm { alpha, l1_ratio } => {
                 Fitted::Linear(LinearFit::fit(task, x, cols, y, *alpha, *l1_ratio).map_err(fail)?)
+            }
+            ModelSpec::GlmPath { l1_ratio } => {
+                Fitted::Linear(LinearFit::fit_path(task, x, cols, y, *l1_ratio).map_err(fail)?)
             }
             ModelSpec::RandomForest(p) => {
                 Fitted::Trees(TreesFit::fit(task, false, x, cols, y, p, seed).map_err(fail)?)
