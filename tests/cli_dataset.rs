@@ -136,6 +136,11 @@ fn threads_resume_and_shards_give_identical_bytes() {
     let (s0, s1, merged) = (scratch("s0"), scratch("s1"), scratch("merged"));
     ok(&generate(&s0, &["--shard", "0/2"]));
     ok(&generate(&s1, &["--shard", "1/2"]));
+    // A shard's tables are not what a merge reads (its records are): one cut short
+    // changes nothing.
+    let pq = s1.join("table3.parquet");
+    let bytes = std::fs::read(&pq).unwrap();
+    std::fs::write(&pq, &bytes[..bytes.len() / 2]).unwrap();
     ok(&panhead(&[
         "dataset",
         "merge",

@@ -66,13 +66,6 @@ pub fn presets(task: Task) -> Vec<ModelSpec> {
     vec![
         gbm(300, 0.05, 3, 0.8, 0.8),
         ModelSpec::RandomForest(trees(ff, leaf)),
-        // H2O's default GLM: l1 share 0.5 with a lambda search.
-        ModelSpec::GlmPath { l1_ratio: 0.5 },
-        ModelSpec::ExtraTrees(trees(ff, leaf)),
-        ModelSpec::Knn {
-            k: 10,
-            distance_weighted: true,
-        },
         // A nearly unpenalised fit: where the relation is linear and clean (Table 3 at
         // 100 km/h) it beats the path's inner-CV choice; where it extrapolates wildly it is
         // left out as a blow-up (`automl::BLOW_UP`).
@@ -80,6 +73,14 @@ pub fn presets(task: Task) -> Vec<ModelSpec> {
             alpha: 1e-3,
             l1_ratio: if task == Task::Regression { 0.5 } else { 0.0 },
         },
+        ModelSpec::ExtraTrees(trees(ff, leaf)),
+        ModelSpec::Knn {
+            k: 10,
+            distance_weighted: true,
+        },
+        // H2O's default GLM: l1 share 0.5 with a lambda search (inner CV needs some rows:
+        // on a handful the fixed penalty above serves better, so it comes first).
+        ModelSpec::GlmPath { l1_ratio: 0.5 },
         gbm(400, 0.03, 4, 0.8, 0.8),
         gbm(400, 0.05, 2, 0.8, 0.8),
         gbm(100, 0.1, 6, 0.7, 0.6),
