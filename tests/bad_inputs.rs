@@ -859,6 +859,31 @@ fn bad_recordings_are_clear_errors() {
     {
         failures.push("an input was written over".into());
     }
+    // Models of a one-span line: no section (this once allocated without bound, 4 GB).
+    let one = d.join("one-span");
+    std::fs::create_dir_all(&one).unwrap();
+    std::fs::write(
+        one.join("profile.json"),
+        r#"{"setup": {"line": {"catenary": {"geometry": {"spans": 1}}}}}"#,
+    )
+    .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_panhead"))
+        .args([
+            "infer",
+            "--models",
+            one.to_str().unwrap(),
+            "--recording",
+            &r,
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    if o.status.code() != Some(2) || !err.contains("geometry.spans = 1: must be at least 2") {
+        failures.push(format!(
+            "one-span models: exit {:?}, stderr {err:?}",
+            o.status.code()
+        ));
+    }
     // A folder that `panhead reproduce` did not make.
     let o = Command::new(env!("CARGO_BIN_EXE_panhead"))
         .args([

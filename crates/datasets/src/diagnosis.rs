@@ -49,6 +49,10 @@ impl SectionLayout {
         spacing: f64,
         supports: &[f64],
     ) -> Vec<(f64, f64)> {
+        // A line of one span has no section (and a zero length would never end the loop).
+        if !(self.length_m > 0.0) {
+            return Vec::new();
+        }
         let earliest = first + self.settle_m.max(spacing / 2.0);
         // Aligned to a support, a section may start up to `ALIGN_SLACK_M` sooner (the
         // first sample of a run lies a step past its start).
@@ -113,6 +117,13 @@ pub fn recording_sections(
     layout: &SectionLayout,
 ) -> Result<Vec<RecordingSection>, DatasetError> {
     setup.validate()?;
+    if !(layout.length_m > 0.0) {
+        return Err(DatasetError::InvalidParameter {
+            field: "the models' line.catenary.geometry.spans".into(),
+            value: layout.length_m / layout.span_m + 1.0,
+            allowed: "at least 2: a section is the line's spans less one".into(),
+        });
+    }
     let spacing = setup.pantograph.strip_spacing;
     let ranges = layout.sections(rec.x_m[0], rec.x_m[rec.len() - 1], spacing, &rec.supports_m);
     if ranges.is_empty() {
