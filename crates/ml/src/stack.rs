@@ -27,7 +27,7 @@ fn logit(p: f64) -> f64 {
     (p / (1.0 - p)).ln()
 }
 
-fn sigmoid(eta: f64) -> f64 {
+pub(crate) fn sigmoid(eta: f64) -> f64 {
     1.0 / (1.0 + (-eta).exp())
 }
 
@@ -115,13 +115,15 @@ fn transform(preds: &[f64], logistic: bool) -> Vec<f64> {
     }
 }
 
-fn linear(x: &[f64], m: usize, w: &[f64], b: f64) -> Vec<f64> {
+/// `b + xᵢ·w` for each row of `x` (row-major, `m` columns).
+pub(crate) fn linear(x: &[f64], m: usize, w: &[f64], b: f64) -> Vec<f64> {
     x.chunks_exact(m)
         .map(|row| b + row.iter().zip(w).map(|(a, c)| a * c).sum::<f64>())
         .collect()
 }
 
-fn log_loss(x: &[f64], m: usize, y: &[f64], w: &[f64], b: f64) -> f64 {
+/// The summed log loss of the linear predictor `b + xᵢ·w` against labels 0/1.
+pub(crate) fn log_loss(x: &[f64], m: usize, y: &[f64], w: &[f64], b: f64) -> f64 {
     linear(x, m, w, b)
         .iter()
         .zip(y)

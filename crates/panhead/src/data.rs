@@ -289,9 +289,8 @@ pub fn run_dataset(cmd: DatasetCommand, out: &mut Out) -> Result<bool, CliError>
             Ok(true)
         }
         DatasetCommand::Merge { out: dir, dirs } => {
-            for d in &dirs {
-                crate::output::check_output("--out", &dir, &[("shard", d.as_path())])?;
-            }
+            let shards: Vec<(&str, &Path)> = dirs.iter().map(|d| ("shard", d.as_path())).collect();
+            crate::output::check_output("--out", &dir, &shards)?;
             let m = merge(&dir, &dirs)?;
             print_info(out, &m, None)?;
             Ok(true)

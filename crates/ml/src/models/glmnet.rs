@@ -17,6 +17,8 @@
 //! where the training fit explains 99.9 % of the deviance, as glmnet does: below that the
 //! fits only chase noise (and, for separable classes, diverge).
 
+use crate::stack::{linear, log_loss, sigmoid};
+
 /// Convergence threshold of a fit, relative to the null deviance (glmnet's default
 /// `thresh`): a coordinate sweep ends the fit when no coefficient moved the objective by
 /// more than this share, a Newton step of the logistic fit when it gained less.
@@ -162,26 +164,9 @@ pub(crate) fn gaussian_path(
     out
 }
 
-fn sigmoid(eta: f64) -> f64 {
-    1.0 / (1.0 + (-eta).exp())
-}
-
 /// Mean log loss of `(b, β)` on `(z, y)` with labels 0/1.
 pub(crate) fn mean_log_loss(z: &[f64], p: usize, y: &[f64], b: f64, beta: &[f64]) -> f64 {
-    z.chunks_exact(p)
-        .zip(y)
-        .map(|(row, &t)| {
-            let e = b + row.iter().zip(beta).map(|(a, c)| a * c).sum::<f64>();
-            // log(1 + e^η) − t·η without overflow.
-            let softplus = if e > 0.0 {
-                e + (-e).exp().ln_1p()
-            } else {
-                e.exp().ln_1p()
-            };
-            softplus - t * e
-        })
-        .sum::<f64>()
-        / y.len() as f64
+    log_loss(z, p, y, beta, b) / y.len() as f64
 }
 
 /// Logistic path (labels 0/1): for each `λ`, Newton steps whose quadratic is solved by
@@ -209,8 +194,7 @@ pub(crate) fn logistic_path(
         for _ in 0..100 {
             let mut w = Vec::with_capacity(n);
             let mut r = Vec::with_capacity(n);
-            for (row, &t) in z.chunks_exact(p).zip(y) {
-                let e = b + row.iter().zip(&beta).map(|(a, c)| a * c).sum::<f64>();
+            for (e, &t) in linear(z, p, &beta, b).into_iter().zip(y) {
                 let q = sigmoid(e);
                 let wi = (q * (1.0 - q)).max(1e-5);
                 w.push(wi);

@@ -98,21 +98,19 @@ impl LinearFit {
         y: &[f64],
         l1_ratio: f64,
     ) -> Result<Self, String> {
-        use super::glmnet::{gaussian_path, lambda_max, lambdas, logistic_path, PathFit, THRESH};
+        use super::glmnet::{gaussian_path, lambda_max, lambdas, logistic_path, mean_log_loss};
+        use super::glmnet::{PathFit, THRESH};
         let n = y.len();
-        if n < 2 * INNER_FOLDS.min(n / 2).max(1) || n < 4 {
+        if n < 4 {
             return Err(format!("{n} rows: a regularisation path needs at least 4"));
         }
         let logistic = task == Task::Classification;
-        let path = |x: &[f64], y: &[f64], grid: &[f64]| -> (Standardizer, Vec<PathFit>) {
-            let scaling = Standardizer::fit(x, cols);
-            let z = scaling.apply(x);
-            let fits = if logistic {
-                logistic_path(&z, cols, y, l1_ratio, grid, THRESH)
+        let fits_on = |z: &[f64], y: &[f64], grid: &[f64]| -> Vec<PathFit> {
+            if logistic {
+                logistic_path(z, cols, y, l1_ratio, grid, THRESH)
             } else {
-                gaussian_path(&z, cols, y, l1_ratio, grid, THRESH)
-            };
-            (scaling, fits)
+                gaussian_path(z, cols, y, l1_ratio, grid, THRESH)
+            }
         };
         let scaling = Standardizer::fit(x, cols);
         let z = scaling.apply(x);
@@ -132,21 +130,20 @@ impl LinearFit {
                     yt.push(t);
                 }
             }
-            let (sc, fits) = path(&xt, &yt, &grid);
+            // Each inner fold standardised on its own training part.
+            let sc = Standardizer::fit(&xt, cols);
+            let fits = fits_on(&sc.apply(&xt), &yt, &grid);
             let zv = sc.apply(&xv);
             for (k, l) in loss.iter_mut().enumerate() {
                 // Past an early stop the fold keeps its last fit.
                 let fit = &fits[k.min(fits.len() - 1)];
                 *l += if logistic {
-                    super::glmnet::mean_log_loss(&zv, cols, &yv, fit.intercept, &fit.beta)
+                    mean_log_loss(&zv, cols, &yv, fit.intercept, &fit.beta)
                 } else {
-                    zv.chunks_exact(cols)
+                    crate::stack::linear(&zv, cols, &fit.beta, fit.intercept)
+                        .iter()
                         .zip(&yv)
-                        .map(|(row, &t)| {
-                            let e = fit.intercept
-                                + row.iter().zip(&fit.beta).map(|(a, b)| a * b).sum::<f64>();
-                            (t - e).powi(2)
-                        })
+                        .map(|(e, t)| (t - e).powi(2))
                         .sum::<f64>()
                         / yv.len() as f64
                 };
@@ -156,7 +153,7 @@ impl LinearFit {
             .filter(|&k| loss[k].is_finite())
             .min_by(|&a, &b| loss[a].total_cmp(&loss[b]))
             .ok_or("no strength of the path gave a finite validation loss")?;
-        let (scaling, fits) = path(x, y, &grid[..=best]);
+        let fits = fits_on(&z, y, &grid[..=best]);
         let fit = fits.last().ok_or("an empty path")?;
         if !fit.beta.iter().all(|w| w.is_finite()) || !fit.intercept.is_finite() {
             return Err("the path gave non-finite coefficients".into());
