@@ -268,6 +268,60 @@ const CASES: &[Case] = &[
         no_output: None,
     },
     Case {
+        files: &[(
+            "sat.toml",
+            "[setup]\ndeviation_saturation_m = [0.46, 0.05]\n",
+        )],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/sat.toml",
+            "--speed",
+            "200",
+            "--count",
+            "2",
+            "--out",
+            "{d}/sat",
+        ],
+        needle: "deviation_saturation_m",
+        no_output: Some("sat"),
+    },
+    // `validate stagger --setup` and `--dispersion-runs`: refused before any run.
+    Case {
+        files: &[],
+        args: &["validate", "stagger", "--setup", "{d}/absent.toml"],
+        needle: "absent.toml",
+        no_output: None,
+    },
+    Case {
+        files: &[(
+            "setup1.toml",
+            "[processing.band]\nfmin = 60.0\nfmax = 50.0\n",
+        )],
+        args: &["validate", "stagger", "--setup", "{d}/setup1.toml"],
+        needle: "fmax",
+        no_output: None,
+    },
+    Case {
+        files: &[("setup2.toml", "[pantograph]\nmass = 3.0\n")],
+        args: &["validate", "stagger", "--setup", "{d}/setup2.toml"],
+        needle: "unknown field",
+        no_output: None,
+    },
+    Case {
+        files: &[],
+        args: &["validate", "stagger", "--dispersion-runs", "1"],
+        needle: "dispersion.runs",
+        no_output: None,
+    },
+    Case {
+        files: &[],
+        args: &["validate", "stagger", "--dispersion-runs", "x"],
+        needle: "dispersion-runs",
+        no_output: None,
+    },
+    Case {
         files: &[("run.toml", "speed_kmh = 100\nstagger = 3\n")],
         args: &["simulate", "--config", "{d}/run.toml", "--out", "{d}/sim1"],
         needle: "stagger",
@@ -370,6 +424,12 @@ const CASES: &[Case] = &[
         args: &["reproduce", "--config", "{d}/rp4.toml", "--out", "{d}/rp4"],
         needle: "speeds_kmh",
         no_output: Some("rp4"),
+    },
+    Case {
+        files: &[("rp6.toml", "fig17_runs = 1\n")],
+        args: &["reproduce", "--config", "{d}/rp6.toml", "--out", "{d}/rp6"],
+        needle: "`fig17_runs` = 1",
+        no_output: Some("rp6"),
     },
     Case {
         files: &[],
@@ -751,9 +811,9 @@ fn bad_recordings_are_clear_errors() {
         ),
         (
             "slow.csv",
-            recording(2000, 80.0, &fine).into_bytes(),
+            recording(2000, 60.0, &fine).into_bytes(),
             &[],
-            "sampled at 80.0 Hz: the SAWP band reaches 50 Hz, so the rate must exceed 100 Hz",
+            "sampled at 60.0 Hz: the SAWP band reaches 35.3 Hz, so the rate must exceed 70.6 Hz",
         ),
         (
             "missing.csv",

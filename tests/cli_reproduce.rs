@@ -112,6 +112,7 @@ fn a_small_study_end_to_end() {
     let figures = [
         "fig08",
         "fig11",
+        "fig17",
         "fig18",
         "fig20",
         "fig21",

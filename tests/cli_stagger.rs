@@ -8,7 +8,8 @@ use std::process::Command;
 #[test]
 fn validate_stagger_contract_and_speed_sweep() {
     let out = Command::new(env!("CARGO_BIN_EXE_panhead"))
-        .args(["validate", "stagger", "--json"])
+        // Fig. 17 at 4 runs per case keeps the test short; its default is 30.
+        .args(["validate", "stagger", "--json", "--dispersion-runs", "4"])
         .output()
         .expect("run panhead");
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -57,5 +58,15 @@ fn validate_stagger_contract_and_speed_sweep() {
             .find(|c| c["figure"] == "18b" && c["speed_kmh"] == speed)
             .expect("Fig. 18b check");
         assert_eq!(c["paper"], paper);
+    }
+    // Fig. 17: the lateral scatter's share at each of the three speeds, its dominance at
+    // 100 km/h, and the three speed comparisons (300 against 100 km/h).
+    let fig17: Vec<&serde_json::Value> = checks.iter().filter(|c| c["figure"] == "17").collect();
+    assert_eq!(fig17.len(), 7, "{fig17:?}");
+    let at = |v: f64| fig17.iter().filter(|c| c["speed_kmh"] == v).count();
+    assert_eq!((at(100.0), at(200.0), at(300.0)), (2, 1, 4), "{fig17:?}");
+    for c in fig17 {
+        let v = c["value"].as_f64().unwrap();
+        assert!(v.is_finite() && v > 0.0, "{c}");
     }
 }

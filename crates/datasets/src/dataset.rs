@@ -27,7 +27,7 @@ use crate::batch::BatchOptions;
 use crate::error::DatasetError;
 use crate::scenario::{simulation_seed, Conditions, Scenario, SimulationDraw};
 use crate::simulation::{
-    table3_names, table4_feature_names, ArmTruth, Detection, SimulationResult,
+    table3_names, table4_feature_names, ArmTruth, Detection, SimulationResult, StudySetup,
 };
 use crate::table::{Column, Table};
 
@@ -196,6 +196,18 @@ pub struct Manifest {
     pub statistics: Option<DetectionStats>,
 }
 
+impl Manifest {
+    /// Parses a manifest, one written before a setting existed read as it was made
+    /// ([`StudySetup::legacy_json`]).
+    pub fn from_json(text: &str) -> Result<Self, serde_json::Error> {
+        let mut value: serde_json::Value = serde_json::from_str(text)?;
+        if let Some(setup) = value.pointer_mut("/spec/scenario/setup") {
+            StudySetup::legacy_json(setup);
+        }
+        serde_json::from_value(value)
+    }
+}
+
 /// One Table 4 row.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Table4Row {
@@ -261,7 +273,7 @@ fn record_index(name: &str) -> Option<u64> {
 fn read_manifest(dir: &Path) -> Result<Option<Manifest>, DatasetError> {
     let path = dir.join("manifest.json");
     match fs::read_to_string(&path) {
-        Ok(text) => serde_json::from_str(&text)
+        Ok(text) => Manifest::from_json(&text)
             .map(Some)
             .map_err(|e| DatasetError::Corrupt {
                 path,

@@ -90,6 +90,9 @@ pub struct RecordingSection {
     pub table3: Vec<f64>,
     /// The steady arms detected on the leading strip.
     pub arms: Vec<SteadyArm>,
+    /// How `Rt_stag` reads as a lateral position (the setup's
+    /// `deviation_saturation_m`).
+    pub saturation: Option<[f64; 2]>,
 }
 
 impl RecordingSection {
@@ -105,7 +108,14 @@ impl RecordingSection {
                 Extremum::Notch => st_ct - st_amp,
             })
             .collect();
-        table4_rows(&self.windows, &self.arms, st_amp, st_ct, &nominal)
+        table4_rows(
+            &self.windows,
+            &self.arms,
+            st_amp,
+            st_ct,
+            &nominal,
+            self.saturation,
+        )
     }
 }
 
@@ -159,6 +169,7 @@ pub fn recording_sections(
                 windows,
                 table3,
                 arms,
+                saturation: setup.deviation_saturation_m,
             })
         })
         .collect()

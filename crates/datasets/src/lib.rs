@@ -48,6 +48,7 @@
 pub mod batch;
 pub mod dataset;
 pub mod diagnosis;
+pub mod dispersion;
 pub mod en50318;
 mod error;
 pub mod line;
@@ -67,9 +68,13 @@ pub use dataset::{
     Manifest, RunRecord, Shard, SpeedBench,
 };
 pub use diagnosis::{recording_sections, RecordingSection, SectionLayout};
+pub use dispersion::{dispersion, DispersionCase, DispersionConfig, Randomness};
 pub use error::DatasetError;
 pub use line::{Line, LineConfig};
-pub use process::{Processing, Processor, RunWindows, StripInput, StripTrace, STRIPS};
+pub use process::{
+    interference_band, Processing, Processor, RunWindows, StripInput, StripTrace, BAND_CLEARANCE,
+    DEFAULT_BAND, STRIPS,
+};
 pub use recording::{Recording, RecordingColumns, RecordingMeta};
 pub use runner::{run_cases, RunCase};
 pub use scenario::{
@@ -78,6 +83,7 @@ pub use scenario::{
 pub use simulation::{
     detect_arms, simulate, simulate_installed, table3_names, table3_of, table4_feature_names,
     table4_rows, ArmTruth, Detection, RunConfig, SimulationResult, StudyLine, StudySetup,
+    DEFAULT_SATURATION,
 };
 pub use trends::{
     measure, speed_sweep, validate_stagger, StaggerReport, StaggerValidation, TraceMeasures,

@@ -10,14 +10,89 @@ use serde::{Deserialize, Serialize};
 use crate::error::DatasetError;
 use crate::recording::Recording;
 
-/// The signal processing of the paper: SAWP over 5–50 Hz, 5 m windows at 75 % overlap.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+/// The signal processing: SAWP over [`DEFAULT_BAND`] (the paper's rule on this
+/// project's strip; the paper's own numbers are 5–50 Hz), the paper's 5 m windows at 75 %
+/// overlap.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Processing {
     /// The SAWP band.
     pub band: ScaleBand,
     /// The distance-domain windows.
     pub window: MovingWindow,
+}
+
+impl Default for Processing {
+    fn default() -> Self {
+        Self {
+            band: DEFAULT_BAND,
+            window: MovingWindow::default(),
+        }
+    }
+}
+
+/// How far the SAWP band's edges keep from the strip's roll mode and its first flexible
+/// mode, in standard deviations of a Morlet scale's frequency window (scale `s` responds
+/// to angular frequency ω as `exp(−(sω − ω₀)²/2)`: a Gaussian of σ = 1/s about ω₀/s).
+pub const BAND_CLEARANCE: f64 = 2.0;
+
+/// The default SAWP band, 10.0–35.3 Hz with δj = 1/12:
+/// [`interference_band`] of the default pantograph (roll 6.58 Hz, first flexible mode
+/// 46.4 Hz) at [`BAND_CLEARANCE`], to 0.1 Hz.
+///
+/// The paper takes 5–50 Hz because there its strip's response is governed by the
+/// interference of heave and roll, "above the rigid vibration modes" and below the
+/// flexible ones ("above 50 Hz, flexible modes of the contact strips become dominant",
+/// §3.3, Fig. 12b). On this project's strip (Table 1's sections) the first flexible mode
+/// lies at 46.4 Hz, inside 5–50 Hz, and at speed it turns the installation's vertical
+/// randomness into `Rt_stag` scatter (Fig. 17, `docs/lateral-signal.md`); the band here
+/// follows the paper's rule rather than its numbers.
+pub const DEFAULT_BAND: ScaleBand = ScaleBand {
+    fmin: 10.0,
+    fmax: 35.3,
+    dj: 1.0 / 12.0,
+};
+
+/// The band where `pantograph`'s strips respond by the interference of their rigid heave
+/// and roll (paper §3.3): every scale at least `clearance` σ of its own frequency window
+/// above the roll mode on the attachments and below the strip's first flexible mode. In
+/// the band's Fourier frequencies (`f = 1/(λ·s)`, [`panhead_wavelet::morlet::fourier_factor`]),
+/// `2π·f_roll / (λ·(ω₀ − c))` to `2π·f_flex / (λ·(ω₀ + c))`; scales `dj` apart (octaves).
+pub fn interference_band(
+    pantograph: &panhead_pantograph::FlexiblePantograph,
+    clearance: f64,
+    dj: f64,
+) -> Result<ScaleBand, DatasetError> {
+    let w0 = panhead_wavelet::morlet::OMEGA0;
+    if !(clearance >= 0.0 && clearance < w0) {
+        return Err(DatasetError::InvalidParameter {
+            field: "clearance".into(),
+            value: clearance,
+            allowed: format!("in [0, {w0}) (Morlet ω₀)"),
+        });
+    }
+    let [_, roll] = pantograph.rigid_strip_frequencies();
+    let flex = pantograph
+        .strip()
+        .modes
+        .first()
+        .map_or(f64::INFINITY, |m| m.frequency_hz);
+    let lambda = panhead_wavelet::morlet::fourier_factor();
+    let tau = std::f64::consts::TAU;
+    let band = ScaleBand {
+        fmin: tau * roll / (lambda * (w0 - clearance)),
+        fmax: tau * flex / (lambda * (w0 + clearance)),
+        dj,
+    };
+    if !band.fmax.is_finite() {
+        return Err(DatasetError::InvalidParameter {
+            field: "pantograph.cutoff_hz".into(),
+            value: pantograph.config().cutoff_hz,
+            allowed: "above the strip's first flexible mode (it bounds the band)".into(),
+        });
+    }
+    band.validate()?;
+    Ok(band)
 }
 
 /// The strips of the flexible-strip pantograph, in the paper's order (Table 3: leading
@@ -248,5 +323,53 @@ fn on_one_grid(strips: Vec<(StripTrace, Windowed)>) -> RunWindows {
         centre: grid.centre,
         start: grid.start,
         strips,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use panhead_pantograph::{FlexibleConfig, FlexiblePantograph};
+    use panhead_wavelet::morlet::{daughter_ft, fourier_factor};
+
+    /// The wavelet's own response at angular frequency `omega`, relative to its peak, for
+    /// the scale whose Fourier frequency is `f`.
+    fn response(f: f64, omega: f64) -> f64 {
+        let s = 1.0 / (fourier_factor() * f);
+        let peak = panhead_wavelet::morlet::OMEGA0 / s;
+        daughter_ft(s, omega, 1e-3) / daughter_ft(s, peak, 1e-3)
+    }
+
+    #[test]
+    fn the_band_edges_keep_their_clearance_from_the_strip_modes() {
+        let p = FlexiblePantograph::new(&FlexibleConfig::default()).unwrap();
+        let band = interference_band(&p, BAND_CLEARANCE, 1.0 / 12.0).unwrap();
+        let [_, roll] = p.rigid_strip_frequencies();
+        let flex = p.strip().modes[0].frequency_hz;
+        let tau = std::f64::consts::TAU;
+        // Two σ: the edge scales see each mode at exp(−2) of their peak, and from the
+        // far side of their peak (roll below the band, the flexible mode above).
+        let c2 = (-0.5 * BAND_CLEARANCE * BAND_CLEARANCE).exp();
+        assert!((response(band.fmin, tau * roll) - c2).abs() < 1e-12);
+        assert!((response(band.fmax, tau * flex) - c2).abs() < 1e-12);
+        assert!(band.fmin > roll && band.fmax < flex);
+        // The default is that band to 0.1 Hz.
+        assert!((DEFAULT_BAND.fmin - band.fmin).abs() <= 0.05, "{band:?}");
+        assert!((DEFAULT_BAND.fmax - band.fmax).abs() <= 0.05, "{band:?}");
+        assert_eq!(Processing::default().band, DEFAULT_BAND);
+    }
+
+    #[test]
+    fn a_strip_without_flexible_modes_gives_no_band() {
+        let rigid = FlexibleConfig {
+            cutoff_hz: 40.0,
+            ..FlexibleConfig::default()
+        };
+        let p = FlexiblePantograph::new(&rigid).unwrap();
+        let e = interference_band(&p, 2.0, 1.0 / 12.0).unwrap_err();
+        assert!(e.to_string().contains("cutoff_hz"), "{e}");
+        let p = FlexiblePantograph::new(&FlexibleConfig::default()).unwrap();
+        let e = interference_band(&p, 6.0, 1.0 / 12.0).unwrap_err();
+        assert!(e.to_string().contains("clearance"), "{e}");
     }
 }

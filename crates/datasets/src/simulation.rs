@@ -38,7 +38,20 @@ pub struct StudySetup {
     pub detection_prominence: f64,
     /// Steady-arm detection: minimum width at half prominence (m); paper 10.
     pub detection_width: f64,
+    /// Table 4's reading of `Rt_stag` as a lateral position: the node `y₀` of each strip
+    /// (leading, trailing; m) in `rt = g·artanh(y/y₀)`, or `None` for the straight line
+    /// `rt = g·y` ([`panhead_features::table4_deviation`]). Default
+    /// [`DEFAULT_SATURATION`]; files written before it existed (manifests, profiles) read
+    /// as `None` ([`StudySetup::legacy_json`]).
+    pub deviation_saturation_m: Option<[f64; 2]>,
 }
+
+/// The default `deviation_saturation_m`: `y₀` of `rt = g·artanh(y/y₀)` fitted (least
+/// squares, `g` free) to the mean extremes of `Rt_stag` against `St_amp` 0.05–0.30 m on
+/// the nominal line at 300 km/h (Fig. 11's runs of `panhead validate stagger`, default
+/// band): 0.460 m for the leading strip, 0.386 m for the trailing one
+/// (`docs/lateral-signal.md`). A property of the line and pantograph, not of any dataset.
+pub const DEFAULT_SATURATION: [f64; 2] = [0.460, 0.386];
 
 impl Default for StudySetup {
     fn default() -> Self {
@@ -50,6 +63,7 @@ impl Default for StudySetup {
             extremum_prominence: 0.2,
             detection_prominence: 0.15,
             detection_width: 10.0,
+            deviation_saturation_m: Some(DEFAULT_SATURATION),
         }
     }
 }
@@ -65,12 +79,24 @@ impl StudySetup {
         })
     }
 
+    /// Reads a setup written as JSON before `deviation_saturation_m` existed as the
+    /// straight-line reading it was made with: the key, when missing from the object
+    /// `setup`, is set to `null`. Readers of stored manifests and profiles call this
+    /// first; files a user writes (TOML) take the current default instead.
+    pub fn legacy_json(setup: &mut serde_json::Value) {
+        if let Some(map) = setup.as_object_mut() {
+            map.entry("deviation_saturation_m")
+                .or_insert(serde_json::Value::Null);
+        }
+    }
+
     /// Checks what can be checked without building the line.
     pub fn validate(&self) -> Result<(), DatasetError> {
         self.line.catenary.validate()?;
         self.integration.validate()?;
         self.processing.band.validate()?;
         self.processing.window.validate()?;
+        panhead_features::check_saturation(self.deviation_saturation_m)?;
         for (field, v) in [
             ("setup.extremum_prominence", self.extremum_prominence),
             ("setup.detection_prominence", self.detection_prominence),
@@ -185,14 +211,16 @@ pub fn detect_arms(
 }
 
 /// Table 4's rows ([`table4_feature_names`]) at the arms `hits`, for a stagger of
-/// amplitude `st_amp` and centre `st_ct` (m) and each arm's nominal lateral position
-/// `nominal` (m).
+/// amplitude `st_amp` and centre `st_ct` (m), each arm's nominal lateral position
+/// `nominal` (m), and the reading of `Rt_stag` as a lateral position `saturation`
+/// ([`panhead_features::table4_deviation`]).
 pub fn table4_rows(
     windows: &RunWindows,
     hits: &[SteadyArm],
     st_amp: f64,
     st_ct: f64,
     nominal: &[f64],
+    saturation: Option<[f64; 2]>,
 ) -> Result<Vec<Vec<f64>>, DatasetError> {
     let strips = [&windows.strips[0].windows, &windows.strips[1].windows];
     let mut rows = table4(strips, hits, st_amp, st_ct)?;
@@ -200,7 +228,7 @@ pub fn table4_rows(
     let rt: [Vec<f64>; 2] = [0, 1].map(|s| rows.iter().map(|r| r[s]).collect());
     for (row, extra) in rows
         .iter_mut()
-        .zip(table4_deviation([&rt[0], &rt[1]], nominal))
+        .zip(table4_deviation([&rt[0], &rt[1]], nominal, saturation))
     {
         row.extend(extra);
     }
@@ -432,7 +460,14 @@ pub(crate) fn process(
         .iter()
         .map(|(i, _)| stagger.nominal()[supports[*i]])
         .collect();
-    let rows = table4_rows(&windows, &hits, c.st_amp, c.st_ct, &nominal)?;
+    let rows = table4_rows(
+        &windows,
+        &hits,
+        c.st_amp,
+        c.st_ct,
+        &nominal,
+        setup.deviation_saturation_m,
+    )?;
     let table4 = matched
         .iter()
         .zip(rows)
@@ -544,5 +579,36 @@ impl RunConfig {
             },
             installation,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stored_setups_without_the_saturation_read_as_the_straight_line() {
+        let mut value = serde_json::to_value(StudySetup::default()).unwrap();
+        // Written today: the key is there and kept.
+        StudySetup::legacy_json(&mut value);
+        let today: StudySetup = serde_json::from_value(value.clone()).unwrap();
+        assert_eq!(today.deviation_saturation_m, Some(DEFAULT_SATURATION));
+        // Written before it existed: the straight line it was made with.
+        value
+            .as_object_mut()
+            .unwrap()
+            .remove("deviation_saturation_m");
+        StudySetup::legacy_json(&mut value);
+        let old: StudySetup = serde_json::from_value(value).unwrap();
+        assert_eq!(old.deviation_saturation_m, None);
+        // A file a user writes takes today's default for what it leaves out.
+        let user: StudySetup = toml::from_str("[processing.band]\nfmin = 8.0\n").unwrap();
+        assert_eq!(user.deviation_saturation_m, Some(DEFAULT_SATURATION));
+        let bad: StudySetup = toml::from_str("deviation_saturation_m = [0.46, 0.05]\n").unwrap();
+        assert!(bad
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("deviation_saturation_m"));
     }
 }

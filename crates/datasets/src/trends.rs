@@ -14,16 +14,18 @@
 //!   a detection matches an arm within a quarter span whose registration side agrees with
 //!   its kind (a peak for the right); unmatched arms are missed, unmatched detections false.
 
-use panhead_features::{detect_steady_arms, DetectionConfig, Extremum};
+use panhead_features::{detect_steady_arms, fit_saturation, DetectionConfig, Extremum};
 use panhead_interaction_solver::IntegrationParameters;
 use panhead_ocl_model::{StaggerConfig, StaggerGeometry};
 use panhead_pantograph::FlexibleConfig;
 use serde::Serialize;
 
+use crate::dispersion::{dispersion, DispersionCase, DispersionConfig, Randomness};
 use crate::error::DatasetError;
 use crate::line::{Line, LineConfig};
 use crate::process::{Processing, Processor, RunWindows, STRIPS};
 use crate::runner::{run_cases, RunCase};
+use crate::simulation::{StudySetup, DEFAULT_SATURATION};
 
 /// What `panhead validate stagger` runs.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,6 +51,14 @@ pub struct StaggerValidation {
     pub attachment_stiffnesses: Vec<f64>,
     /// The signal processing.
     pub processing: Processing,
+    /// Time integration and contact.
+    pub integration: IntegrationParameters,
+    /// Table 4's reading of `Rt_stag` (the setup's `deviation_saturation_m`): checked
+    /// against Fig. 11's extremes when set.
+    pub deviation_saturation_m: Option<[f64; 2]>,
+    /// Fig. 17's dispersion study (with randomness, so run through the datasets' batch
+    /// path); `None` leaves it out.
+    pub dispersion: Option<DispersionConfig>,
 }
 
 impl Default for StaggerValidation {
@@ -65,6 +75,36 @@ impl Default for StaggerValidation {
             graphite_heights: vec![0.010, 0.015, 0.020, 0.025],
             attachment_stiffnesses: vec![1250.0, 1750.0, 2250.0],
             processing: Processing::default(),
+            integration: IntegrationParameters::default(),
+            deviation_saturation_m: Some(DEFAULT_SATURATION),
+            dispersion: Some(DispersionConfig::default()),
+        }
+    }
+}
+
+impl StaggerValidation {
+    /// The default checks on `setup`'s line, pantograph, integration and processing.
+    pub fn with_setup(setup: &StudySetup) -> Self {
+        Self {
+            line: setup.line.clone(),
+            pantograph: setup.pantograph.clone(),
+            processing: setup.processing,
+            integration: setup.integration,
+            deviation_saturation_m: setup.deviation_saturation_m,
+            ..Self::default()
+        }
+    }
+
+    /// The study setup of the Fig. 17 runs: this line, pantograph, integration and
+    /// processing, the datasets' detection.
+    pub fn setup(&self) -> StudySetup {
+        StudySetup {
+            line: self.line.clone(),
+            pantograph: self.pantograph.clone(),
+            processing: self.processing,
+            integration: self.integration,
+            deviation_saturation_m: self.deviation_saturation_m,
+            ..StudySetup::default()
         }
     }
 }
@@ -136,6 +176,8 @@ pub struct StaggerReport {
     pub checks: Vec<TrendCheck>,
     /// The parameter studies' series.
     pub series: Vec<TrendSeries>,
+    /// Fig. 17's cases, when run.
+    pub dispersion: Vec<DispersionCase>,
 }
 
 /// What one run's `Rt_stag` shows, per strip in [`STRIPS`] order.
@@ -274,14 +316,7 @@ fn run_measured(
         let w = processor.process(&out, 0, section)?;
         measure(&w, line, &cases[i].1, &runs[i].stagger, &detection)
     };
-    run_cases(
-        line,
-        IntegrationParameters::default(),
-        &runs,
-        threads,
-        &consume,
-        progress,
-    )
+    run_cases(line, config.integration, &runs, threads, &consume, progress)
 }
 
 /// Fig. 18's sweep alone: the measures of a centred 0.2 m stagger at each of `config`'s
@@ -339,6 +374,9 @@ pub fn validate_stagger(
     check_speeds("sweep_speeds", &config.sweep_speeds)?;
     check_speeds("trace_speed", &[config.trace_speed])?;
     check_speeds("study_speed", &[config.study_speed])?;
+    if let Some(d) = &config.dispersion {
+        d.validate()?;
+    }
     let line = Line::new(&config.line)?;
     let nominal = |amplitude: f64, centre: f64| StaggerConfig {
         amplitude,
@@ -384,7 +422,14 @@ pub fn validate_stagger(
         p.lumped.k3 = 4.0 * k;
         cases.push(case(v, p, nominal(0.2, 0.0))?);
     }
-    let m = run_measured(config, &line, &cases, threads, progress)?;
+    let extra = config
+        .dispersion
+        .as_ref()
+        .map_or(0, |d| d.runs * d.speeds.len() * Randomness::ALL.len());
+    let total = cases.len() + extra;
+    let m = run_measured(config, &line, &cases, threads, &|done, _| {
+        progress(done, total)
+    })?;
     let mut checks = Vec::new();
 
     // Fig. 8: Rt_stag follows the lateral position at every speed, both strips.
@@ -514,6 +559,27 @@ pub fn validate_stagger(
             .map(|j| 0.5 * (m[first + j].mean_max[s] - m[first + j].mean_min[s]))
             .collect()
     };
+    // Table 4's reading of Rt_stag: the node y₀ of an artanh law through these extremes
+    // is the setup's, within 10 %.
+    if let Some(y0) = config.deviation_saturation_m {
+        for (s, strip) in STRIPS.iter().enumerate() {
+            let points: Vec<(f64, f64)> = amps
+                .iter()
+                .copied()
+                .zip(extremes(amp0, amps.len(), s))
+                .collect();
+            let fitted = fit_saturation(&points).map_or(f64::NAN, |(_, y)| y);
+            checks.push(TrendCheck::new(
+                "11",
+                format!("y₀ of an artanh law through the mean |extremes| ({strip}), m"),
+                vt,
+                fitted,
+                None,
+                0.9 * y0[s],
+                1.1 * y0[s],
+            ));
+        }
+    }
     // Figs. 13 and 15: heavier strips (more graphite), larger extremes, monotonically.
     for (s, strip) in STRIPS.iter().enumerate() {
         let ext = extremes(mass0, config.graphite_heights.len(), s);
@@ -566,7 +632,89 @@ pub fn validate_stagger(
             stiff0,
         ),
     ];
-    Ok(StaggerReport { checks, series })
+    let dispersion = match &config.dispersion {
+        Some(d) => {
+            let first = cases.len();
+            let found = dispersion(&config.setup(), d, threads, &|done, _| {
+                progress(first + done, total)
+            })?;
+            checks.extend(dispersion_checks(&found));
+            found
+        }
+        None => Vec::new(),
+    };
+    Ok(StaggerReport {
+        checks,
+        series,
+        dispersion,
+    })
+}
+
+/// Fig. 17's checks on the leading strip's dispersion at the arms: the lateral scatter
+/// adds at least 30 % at every speed ("significantly increases the overall dispersion"),
+/// dominates at 100 km/h, and the total does not grow with speed ("slightly lower
+/// scattering as the vehicle speed increases"); and the vertical randomness alone, at the
+/// highest speed, scatters no more than the lateral scatter does there and no more than
+/// 1.5 times its own figure at the lowest speed (`Rt_stag` must not turn into a map of
+/// the droppers at speed).
+fn dispersion_checks(cases: &[DispersionCase]) -> Vec<TrendCheck> {
+    let at = |r: Randomness, v: f64| {
+        cases
+            .iter()
+            .find(|c| c.randomness == r && c.speed_kmh == v)
+            .map(|c| c.arm_std[0])
+    };
+    let mut speeds: Vec<f64> = cases.iter().map(|c| c.speed_kmh).collect();
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup();
+    let mut checks = Vec::new();
+    let check = |quantity: &str, v: f64, value: Option<f64>, min: f64, max: f64| {
+        value.map(|value| TrendCheck::new("17", quantity.into(), v, value, None, min, max))
+    };
+    let ratio = |a: Option<f64>, b: Option<f64>| Some(a? / b?);
+    use Randomness::{Both, Lateral, Vertical};
+    for &v in &speeds {
+        checks.extend(check(
+            "Rt_stag std at the arms (leading): with the lateral scatter over without",
+            v,
+            ratio(at(Both, v), at(Vertical, v)),
+            1.3,
+            f64::INFINITY,
+        ));
+    }
+    if let (Some(&lo), Some(&hi)) = (speeds.first(), speeds.last()) {
+        checks.extend(check(
+            "Rt_stag std at the arms (leading): lateral scatter alone over vertical alone",
+            lo,
+            ratio(at(Lateral, lo), at(Vertical, lo)),
+            1.0,
+            f64::INFINITY,
+        ));
+        if hi > lo {
+            checks.extend(check(
+                &format!("Rt_stag std at the arms (leading), both: {hi} over {lo} km/h"),
+                hi,
+                ratio(at(Both, hi), at(Both, lo)),
+                0.0,
+                1.0,
+            ));
+            checks.extend(check(
+                "Rt_stag std at the arms (leading): vertical alone over lateral alone",
+                hi,
+                ratio(at(Vertical, hi), at(Lateral, hi)),
+                0.0,
+                1.0,
+            ));
+            checks.extend(check(
+                &format!("Rt_stag std at the arms (leading), vertical alone: {hi} over {lo} km/h"),
+                hi,
+                ratio(at(Vertical, hi), at(Vertical, lo)),
+                0.0,
+                1.5,
+            ));
+        }
+    }
+    checks
 }
 
 #[cfg(test)]
@@ -589,6 +737,78 @@ mod tests {
                 Err(DatasetError::InvalidParameter { field: f, .. }) => assert_eq!(f, field),
                 other => panic!("{field}: expected a refusal, got {other:?}"),
             }
+        }
+    }
+
+    fn case(randomness: Randomness, speed_kmh: f64, std: f64) -> DispersionCase {
+        DispersionCase {
+            randomness,
+            speed_kmh,
+            runs: 2,
+            x_m: vec![0.0],
+            mean: vec![0.0],
+            std: vec![std],
+            arm_std: [std, std],
+        }
+    }
+
+    #[test]
+    fn fig17_checks_read_the_paper_s_statements() {
+        use Randomness::{Both, Lateral, Vertical};
+        // Passing: lateral dominant at 100, total falls with speed, vertical grows 1.4x.
+        let good = [
+            case(Vertical, 100.0, 0.03),
+            case(Lateral, 100.0, 0.10),
+            case(Both, 100.0, 0.11),
+            case(Vertical, 300.0, 0.042),
+            case(Lateral, 300.0, 0.08),
+            case(Both, 300.0, 0.10),
+        ];
+        let checks = dispersion_checks(&good);
+        assert_eq!(checks.len(), 6);
+        assert!(
+            checks.iter().all(|c| c.pass && c.figure == "17"),
+            "{checks:?}"
+        );
+        let value = |cs: &[TrendCheck], q: &str| {
+            cs.iter().find(|c| c.quantity.contains(q)).unwrap().clone()
+        };
+        assert!((value(&checks, "over vertical alone").value - 0.10 / 0.03).abs() < 1e-12);
+        // Today's model at 300 km/h (issue #34): each statement fails where it should.
+        let bad = [
+            case(Vertical, 100.0, 0.031),
+            case(Lateral, 100.0, 0.112),
+            case(Both, 100.0, 0.111),
+            case(Vertical, 300.0, 0.114),
+            case(Lateral, 300.0, 0.076),
+            case(Both, 300.0, 0.141),
+        ];
+        let checks = dispersion_checks(&bad);
+        let failed: Vec<(&str, f64)> = checks
+            .iter()
+            .filter(|c| !c.pass)
+            .map(|c| (c.quantity.as_str(), c.speed_kmh))
+            .collect();
+        assert_eq!(failed.len(), 4, "{failed:?}");
+        assert!(value(&checks, "both: 300 over 100").value > 1.0);
+        assert!(!value(&checks, "vertical alone over lateral").pass);
+        assert!(!value(&checks, "vertical alone: 300 over 100").pass);
+        let raise_300 = checks
+            .iter()
+            .find(|c| c.quantity.contains("with the lateral scatter") && c.speed_kmh == 300.0)
+            .unwrap();
+        assert!(!raise_300.pass && (raise_300.value - 0.141 / 0.114).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_bad_dispersion_study_is_refused_before_any_run() {
+        let mut config = StaggerValidation::default();
+        config.dispersion.as_mut().unwrap().speeds = vec![100.0, f64::INFINITY];
+        match validate_stagger(&config, 1, &|_, _| {}) {
+            Err(DatasetError::InvalidParameter { field, .. }) => {
+                assert_eq!(field, "dispersion.speeds")
+            }
+            other => panic!("expected a refusal, got {other:?}"),
         }
     }
 }

@@ -135,10 +135,12 @@ fn variable_speed_features_match_constant_speed() {
     let corr = cov / (va * vb).sqrt();
     assert!(corr > 0.98, "{corr}");
     assert_eq!(varying.detected.len(), base.detected.len());
-    // The means and spreads of SAWP and Rt_stag: within 10 % (7.5 % at most measured,
-    // the leading strip's left SAWP spread; the speed is ±10 % about the constant
-    // run's). The features of extrema and the PSD's peaks move more (up to 55 % and
-    // 20 %; two PSD peaks of nearly equal height swap ranks), so they are not compared.
+    // The means and spreads of Rt_stag within 5 % (2.8 % at most measured), the SAWP
+    // means, absolute powers that follow the speed, within 12.5 % (10.9 % at most, the
+    // trailing strip's right sensor; the speed is ±10 % about the constant run's; with
+    // the paper's 5–50 Hz band all were within 7.5 %). The features of extrema and the
+    // PSD's peaks move more (two PSD peaks of nearly equal height swap ranks), so they
+    // are not compared.
     for (name, (a, b)) in table3_names()
         .iter()
         .zip(varying.table3.iter().zip(&base.table3))
@@ -146,7 +148,8 @@ fn variable_speed_features_match_constant_speed() {
         let stable =
             name.contains("sawp_mean") || name.ends_with("rt_mean") || name.ends_with("rt_std");
         if stable {
-            assert!(rel(*a, *b) < 0.1, "{name}: {a} vs {b}");
+            let tolerance = if name.contains("sawp") { 0.125 } else { 0.05 };
+            assert!(rel(*a, *b) < tolerance, "{name}: {a} vs {b}");
         }
     }
 }

@@ -10,11 +10,32 @@ use panhead_datasets::{simulate, simulate_installed, Scenario};
 /// and a floor of 1e-6 (a deviation from nominal that is zero in one and 7e-18 m in the
 /// other is the rounding of a difference, not a disagreement).
 fn rel(a: &[f64], b: &[f64]) -> f64 {
+    rel_scaled(a, b, &vec![1e-6; a.len()])
+}
+
+/// [`rel`] with a floor per value.
+fn rel_scaled(a: &[f64], b: &[f64], floor: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
     a.iter()
         .zip(b)
-        .map(|(x, y)| (x - y).abs() / x.abs().max(y.abs()).max(1e-6))
+        .zip(floor)
+        .map(|((x, y), f)| (x - y).abs() / x.abs().max(y.abs()).max(*f))
         .fold(0.0, f64::max)
+}
+
+/// Floors of a Table 4 row. `Rt_stag` (the first two columns) is a log-ratio of order 1:
+/// an arm where it nears zero (−3.7e-4 at one, differing by 7.8e-14) compares on a 1e-3
+/// scale. A strip's deviation (the last two columns) is a lateral position less the
+/// arm's nominal one (column 8), so it compares on the scale of that position.
+fn table4_floor(row: &[f64]) -> Vec<f64> {
+    let n = row.len();
+    (0..n)
+        .map(|j| match j {
+            0 | 1 => 1e-3,
+            _ if j + 2 >= n => row[n - 3].abs().max(1e-6),
+            _ => 1e-6,
+        })
+        .collect()
 }
 
 #[test]
@@ -39,7 +60,7 @@ fn the_shared_line_gives_the_installed_lines_rows() {
             let mut d4: f64 = 0.0;
             for (a, b) in shared.table4.iter().zip(&alone.table4) {
                 assert_eq!((a.0, a.2), (b.0, b.2), "{name} {speed}");
-                d4 = d4.max(rel(&a.1, &b.1));
+                d4 = d4.max(rel_scaled(&a.1, &b.1, &table4_floor(&a.1)));
             }
             println!("{name} {speed} km/h: Table 3 {d3:.1e}, Table 4 {d4:.1e}");
             worst = worst.max(d3).max(d4);

@@ -44,8 +44,8 @@ pub mod table3;
 pub use error::FeatureError;
 pub use peaks::{find_peaks, local_maxima, Peak};
 pub use steady_arm::{
-    detect_steady_arms, table4, table4_deviation, table4_deviation_names, table4_names,
-    DetectionConfig, Extremum, SteadyArm,
+    check_saturation, detect_steady_arms, fit_saturation, table4, table4_deviation,
+    table4_deviation_names, table4_names, DetectionConfig, Extremum, SteadyArm,
 };
 pub use strip::StripSignals;
 pub use table::FeatureTable;

@@ -113,20 +113,40 @@ const GAIN_MIN_NOMINAL: f64 = 0.02;
 
 /// An extension of Table 4 from the line's nominal geometry, which the classifier needs
 /// anyway (paper §5.1.3): per detected arm its nominal lateral position `nominal[i]` (m)
-/// and, per strip, the deviation from it that `Rt_stag` indicates, `rt / g − nominal`,
-/// where the run's gain `g` (1/m) is the median of `rt / nominal` over its arms at least
-/// 2 cm off centre (a least-squares fit through the origin over all arms when fewer than
-/// three are; no deviation when the gain is not positive). `rt[s][i]` is strip `s`'s
-/// `Rt_stag` at arm `i`. Because `Rt_stag` is close to proportional to the lateral position
-/// (Fig. 11), a faulty arm stands out by its deviation, which a tree model cannot easily
-/// form from `Rt_stag`, `St_amp` and `St_ct` alone.
-pub fn table4_deviation(rt: [&[f64]; 2], nominal: &[f64]) -> Vec<[f64; 3]> {
-    let gain = |r: &[f64]| -> f64 {
+/// and, per strip, the deviation from it that `Rt_stag` indicates. `rt[s][i]` is strip
+/// `s`'s `Rt_stag` at arm `i`; a faulty arm stands out by its deviation, which a tree
+/// model cannot easily form from `Rt_stag`, `St_amp` and `St_ct` alone.
+///
+/// The reading of `Rt_stag` as a lateral position is `y = y₀·tanh(rt/g)`, the inverse of
+/// `rt = g·artanh(y/y₀)`: `Rt_stag` is a log-ratio of the two sensors' power, and one
+/// sensor's response vanishes as the contact point nears the node of the strip's
+/// heave-and-roll motion at `y₀` (paper Fig. 12a), so `Rt_stag` grows faster than the
+/// lateral position. `saturation[s]` is strip `s`'s `y₀` (m); `None` takes the straight
+/// line `y = rt/g` (the rule before the saturation was known). The run's gain `g` is the
+/// median of `rt / f(nominal)` (`f` = artanh(·/y₀) or the identity) over its arms at
+/// least 2 cm off centre (a least-squares fit through the origin over all arms when fewer
+/// than three are; no deviation when the gain is not positive).
+pub fn table4_deviation(
+    rt: [&[f64]; 2],
+    nominal: &[f64],
+    saturation: Option<[f64; 2]>,
+) -> Vec<[f64; 3]> {
+    // The shape of Rt_stag against the lateral position, and its inverse.
+    let shape = |s: usize, y: f64| match saturation {
+        Some(y0) => (y / y0[s]).clamp(-MAX_TANH, MAX_TANH).atanh(),
+        None => y,
+    };
+    let inverse = |s: usize, v: f64| match saturation {
+        Some(y0) => y0[s] * v.tanh(),
+        None => v,
+    };
+    let gain = |s: usize| -> f64 {
+        let r = rt[s];
         let mut ratios: Vec<f64> = r
             .iter()
             .zip(nominal)
             .filter(|(_, n)| n.abs() >= GAIN_MIN_NOMINAL)
-            .map(|(v, n)| v / n)
+            .map(|(v, n)| v / shape(s, *n))
             .collect();
         if ratios.len() >= 3 {
             ratios.sort_by(f64::total_cmp);
@@ -137,13 +157,23 @@ pub fn table4_deviation(rt: [&[f64]; 2], nominal: &[f64]) -> Vec<[f64; 3]> {
                 0.5 * (ratios[m - 1] + ratios[m])
             };
         }
-        let nn: f64 = nominal.iter().map(|n| n * n).sum();
-        r.iter().zip(nominal).map(|(v, n)| v * n).sum::<f64>() / nn
+        let nn: f64 = nominal
+            .iter()
+            .map(|n| {
+                let f = shape(s, *n);
+                f * f
+            })
+            .sum();
+        r.iter()
+            .zip(nominal)
+            .map(|(v, n)| v * shape(s, *n))
+            .sum::<f64>()
+            / nn
     };
-    let g = [gain(rt[0]), gain(rt[1])];
+    let g = [gain(0), gain(1)];
     let dev = |s: usize, i: usize| {
         if g[s] > 0.0 && g[s].is_finite() {
-            rt[s][i] / g[s] - nominal[i]
+            inverse(s, rt[s][i] / g[s]) - nominal[i]
         } else {
             0.0
         }
@@ -151,6 +181,58 @@ pub fn table4_deviation(rt: [&[f64]; 2], nominal: &[f64]) -> Vec<[f64; 3]> {
     (0..nominal.len())
         .map(|i| [nominal[i], dev(0, i), dev(1, i)])
         .collect()
+}
+
+/// Fits `rt = g·artanh(y/y₀)` to points `(y, rt)` by least squares: `g` in closed form
+/// for each `y₀`, `y₀` by golden-section search on `(1.02·max|y|, 20·max|y|)`. Returns
+/// `(g, y₀)`, or `None` for fewer than two points or no positive gain.
+pub fn fit_saturation(points: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let ymax = points.iter().map(|p| p.0.abs()).fold(0.0, f64::max);
+    if points.len() < 2 || !(ymax > 0.0 && ymax.is_finite()) {
+        return None;
+    }
+    let fit = |y0: f64| {
+        let f: Vec<f64> = points.iter().map(|p| (p.0 / y0).atanh()).collect();
+        let ff: f64 = f.iter().map(|v| v * v).sum();
+        let g = f.iter().zip(points).map(|(v, p)| v * p.1).sum::<f64>() / ff;
+        let sse: f64 = f
+            .iter()
+            .zip(points)
+            .map(|(v, p)| (p.1 - g * v).powi(2))
+            .sum();
+        (g, sse)
+    };
+    let (mut a, mut b) = (1.02 * ymax, 20.0 * ymax);
+    let r = (5f64.sqrt() - 1.0) / 2.0;
+    for _ in 0..100 {
+        let (c, d) = (b - r * (b - a), a + r * (b - a));
+        if fit(c).1 < fit(d).1 {
+            b = d;
+        } else {
+            a = c;
+        }
+    }
+    let y0 = 0.5 * (a + b);
+    let (g, _) = fit(y0);
+    (g > 0.0 && g.is_finite()).then_some((g, y0))
+}
+
+/// Largest |y/y₀| the saturating reading takes (a nominal position at or past the node).
+const MAX_TANH: f64 = 0.999;
+
+/// Checks a [`table4_deviation`] saturation: each `y₀` finite and above 0.1 m (a node
+/// inside the stagger's usual range would leave no reading of it).
+pub fn check_saturation(saturation: Option<[f64; 2]>) -> Result<(), FeatureError> {
+    for y0 in saturation.into_iter().flatten() {
+        if !(y0 > 0.1 && y0.is_finite()) {
+            return Err(FeatureError::InvalidParameter {
+                field: "deviation_saturation_m".into(),
+                value: y0,
+                allowed: "finite and > 0.1 m".into(),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Table 4's 8 features at each detected steady arm: `Rt_stag` of both strips, the four
@@ -208,7 +290,7 @@ mod deviation_tests {
             .map(|(n, d)| 4.5 * (n + d))
             .collect();
         let rt2: Vec<f64> = rt.iter().map(|v| 0.9 * v).collect();
-        let out = table4_deviation([&rt, &rt2], &nominal);
+        let out = table4_deviation([&rt, &rt2], &nominal, None);
         for (i, row) in out.iter().enumerate() {
             assert_eq!(row[0], nominal[i]);
             // The median gain is within a few per cent of 4.5, so each deviation is close.
@@ -232,10 +314,64 @@ mod deviation_tests {
         // Fewer than three arms off centre: a fit through the origin.
         let nominal = [0.03, 0.0, -0.01];
         let rt = [0.135, 0.0, -0.045];
-        let out = table4_deviation([&rt, &rt], &nominal);
+        let out = table4_deviation([&rt, &rt], &nominal, None);
         assert!(out.iter().all(|r| r[1].abs() < 1e-12), "{out:?}");
         // All on the centre line: no gain, no deviation, no NaN.
-        let out = table4_deviation([&[0.1, -0.1], &[0.1, -0.1]], &[0.0, 0.0]);
+        let out = table4_deviation([&[0.1, -0.1], &[0.1, -0.1]], &[0.0, 0.0], None);
         assert!(out.iter().all(|r| r[1] == 0.0 && r[2] == 0.0));
+    }
+
+    #[test]
+    fn the_saturating_reading_inverts_an_artanh_trace_exactly() {
+        // Rt_stag = 2.2·artanh(y/0.46) on the leading strip, 1.9·artanh(y/0.39) on the
+        // trailing one, arms as far out as 0.3 m: the true positions come back.
+        let nominal = [0.3, -0.28, 0.15, -0.1, 0.25, -0.3, 0.05];
+        let dev = [0.0, 0.02, -0.03, 0.0, 0.06, 0.01, 0.0];
+        let y0 = [0.46, 0.39];
+        let trace = |g: f64, y0: f64| -> Vec<f64> {
+            nominal
+                .iter()
+                .zip(&dev)
+                .map(|(n, d)| g * ((n + d) / y0).atanh())
+                .collect()
+        };
+        let (lead, trail) = (trace(2.2, y0[0]), trace(1.9, y0[1]));
+        let out = table4_deviation([&lead, &trail], &nominal, Some(y0));
+        // The median gain over the arms is exact: three of seven have no deviation.
+        for (i, row) in out.iter().enumerate() {
+            assert!((row[1] - dev[i]).abs() < 1e-12, "{i}: {row:?}");
+            assert!((row[2] - dev[i]).abs() < 1e-12, "{i}: {row:?}");
+        }
+        // The straight line misreads the same trace by centimetres far from the centre.
+        let line = table4_deviation([&lead, &trail], &nominal, None);
+        assert!((line[0][1] - dev[0]).abs() > 0.01, "{:?}", line[0]);
+    }
+
+    #[test]
+    fn a_saturation_must_lie_beyond_the_stagger() {
+        assert!(check_saturation(None).is_ok());
+        assert!(check_saturation(Some([0.46, 0.39])).is_ok());
+        for bad in [0.05, f64::NAN, f64::INFINITY, -1.0] {
+            let e = check_saturation(Some([0.46, bad])).unwrap_err();
+            assert!(e.to_string().contains("deviation_saturation_m"), "{e}");
+        }
+    }
+
+    #[test]
+    fn the_saturation_fit_recovers_an_artanh_law() {
+        let points: Vec<(f64, f64)> = [0.05, 0.1, 0.15, 0.2, 0.25, 0.3]
+            .iter()
+            .map(|&a| (a, 2.2 * (a / 0.46f64).atanh()))
+            .collect();
+        let (g, y0) = fit_saturation(&points).unwrap();
+        assert!(
+            (g - 2.2).abs() < 1e-6 && (y0 - 0.46).abs() < 1e-6,
+            "{g} {y0}"
+        );
+        // A straight line has no node in reach: the fit runs to the search's far end.
+        let line: Vec<(f64, f64)> = points.iter().map(|p| (p.0, 5.0 * p.0)).collect();
+        let (_, y0) = fit_saturation(&line).unwrap();
+        assert!(y0 > 5.0, "{y0}");
+        assert!(fit_saturation(&points[..1]).is_none());
     }
 }

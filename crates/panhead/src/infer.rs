@@ -250,7 +250,8 @@ fn models_dir(dir: &Path) -> Result<(Profile, PathBuf), CliError> {
             "no profile.json: --models must be a folder made by panhead reproduce",
         ));
     }
-    let profile: Profile = read_json(&profile_path, "a reproduce profile")?;
+    let profile = Profile::from_json(&read_text(&profile_path)?)
+        .map_err(|e| input(&profile_path, format!("not a reproduce profile: {e}")))?;
     Ok((profile, dir.join("models")))
 }
 

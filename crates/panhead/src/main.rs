@@ -131,9 +131,16 @@ enum Validation {
     },
     /// The stagger's trace against the paper's trend figures (Figs. 8, 10, 11, 13–15, 18b
     /// and steady-arm detection, §5.1.3) on the 14-span line with the flexible-strip
-    /// pantograph; a few minutes on two cores. Exit 0 when every check passes, 1 when one
-    /// fails.
+    /// pantograph, and Fig. 17's dispersion under the installation's randomness; about ten
+    /// minutes on two cores. Exit 0 when every check passes, 1 when one fails.
     Stagger {
+        /// Study setup (TOML: `line`, `pantograph`, `integration`, `processing`, as in a
+        /// scenario's `[setup]`); defaults to the paper's.
+        #[arg(long)]
+        setup: Option<PathBuf>,
+        /// Simulations per case and speed of Fig. 17 (at least 2; 0 leaves Fig. 17 out).
+        #[arg(long, default_value_t = panhead_datasets::DispersionConfig::default().runs)]
+        dispersion_runs: usize,
         /// Print a JSON array of `{figure, quantity, speed_kmh, value, paper, min, max,
         /// pass}` (`paper`, `min` or `max` null where the paper gives no number or the
         /// range is open on that side).
@@ -162,8 +169,13 @@ fn main() -> ExitCode {
             what: Validation::Static { config, json },
         } => validate::run_static(config.as_deref(), json, &mut out),
         Command::Validate {
-            what: Validation::Stagger { json },
-        } => stagger::run(json, &mut out),
+            what:
+                Validation::Stagger {
+                    setup,
+                    dispersion_runs,
+                    json,
+                },
+        } => stagger::run(setup.as_deref(), dispersion_runs, json, &mut out),
         Command::Validate {
             what: Validation::En50318 { json },
         } => dynamic::run_en50318(json, &mut out),

@@ -2,9 +2,11 @@
 
 use std::io::IsTerminal;
 
-use panhead_datasets::{validate_stagger, StaggerValidation, TrendCheck};
+use std::path::Path;
 
-use crate::error::CliError;
+use panhead_datasets::{validate_stagger, StaggerValidation, StudySetup, TrendCheck};
+
+use crate::error::{read_text, CliError};
 use crate::output::Out;
 
 fn bound(v: Option<f64>) -> String {
@@ -12,8 +14,26 @@ fn bound(v: Option<f64>) -> String {
 }
 
 /// Runs the checks and prints them; returns whether all passed.
-pub fn run(json: bool, out: &mut Out) -> Result<bool, CliError> {
-    let config = StaggerValidation::default();
+pub fn run(
+    setup: Option<&Path>,
+    dispersion_runs: usize,
+    json: bool,
+    out: &mut Out,
+) -> Result<bool, CliError> {
+    let mut config = match setup {
+        Some(p) => {
+            let setup: StudySetup = toml::from_str(&read_text(p)?)
+                .map_err(|e| CliError::Usage(format!("{}: {e}", p.display())))?;
+            setup.validate()?;
+            StaggerValidation::with_setup(&setup)
+        }
+        None => StaggerValidation::default(),
+    };
+    if dispersion_runs == 0 {
+        config.dispersion = None;
+    } else if let Some(d) = config.dispersion.as_mut() {
+        d.runs = dispersion_runs;
+    }
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let tty = std::io::stderr().is_terminal();
     let progress = |done: usize, total: usize| {
@@ -73,6 +93,21 @@ pub fn run(json: bool, out: &mut Out) -> Result<bool, CliError> {
             cells.join(", ")
         ))?;
     }
+    if !report.dispersion.is_empty() {
+        out.line(format_args!(
+            "\nFig. 17: std of Rt_stag across runs at the arms (leading / trailing)"
+        ))?;
+        for c in &report.dispersion {
+            out.line(format_args!(
+                "{:>6} km/h, {:<8} randomness, {} runs: {:.3} / {:.3}",
+                c.speed_kmh,
+                format!("{:?}", c.randomness).to_lowercase(),
+                c.runs,
+                c.arm_std[0],
+                c.arm_std[1]
+            ))?;
+        }
+    }
     out.line(format_args!("\n{passed} of {} checks pass", checks.len()))?;
     let mut noted = Vec::new();
     for c in checks.iter().filter(|c| !c.pass) {
@@ -96,6 +131,18 @@ fn disagreement(figure: &str) -> Option<&'static str> {
              notch that splits it into two narrower ones, and the detection misses one arm; no attachment \
              or modal damping, steady-arm mass or stiffness removes it; the paper's detection \
              results are for 100-300 km/h, where every arm is found",
+        ),
+        "18b" => Some(
+            "the levels of Rt_stag follow the SAWP band: with the default 10.0-35.3 Hz (the \
+             paper's rule for the band on this strip, docs/lateral-signal.md) the mean maxima \
+             are about a quarter (40 km/h) to a third (300 km/h) above those of the paper's \
+             5-50 Hz, which met 1.05 and 0.8; their fall with speed holds",
+        ),
+        "17" => Some(
+            "with both randomness the dispersion at 300 km/h is about that at 100 km/h (flat \
+             within the 30 runs' sampling error) rather than slightly lower, and the vertical \
+             randomness alone scatters Rt_stag about 1.6 times more at 300 than at 100 km/h \
+             (3.7 times with the paper's band; docs/lateral-signal.md)",
         ),
         "13/15" => Some(
             "at 275 km/h the extremes are not monotonic in the strip mass: the leading strip's \

@@ -11,7 +11,8 @@
 //!   `ψ̂(sω) = √(2πs/δt)·π^(−1/4)·exp(−(sω−6)²/2)·H(ω)`, `H` the Heaviside step. The IFFT
 //!   includes the `1/N` factor, so `W` carries the signal's units.
 //! - Scales `s_j = s₀·2^(j·δj)`, `s₀ = 1/(λ·f_max)`, while `1/(λ·s_j) ≥ f_min`, with
-//!   `λ = 4π/(6 + √38)` ([`ScaleBand`]; default 5–50 Hz, δj = 1/12, 40 scales).
+//!   `λ = 4π/(6 + √38)` ([`ScaleBand`]; default the paper's 5–50 Hz, δj = 1/12, 40
+//!   scales; the study takes its band from the strip's modes, `panhead_datasets::DEFAULT_BAND`).
 //! - SAWP (T&C Eq. 24): `(δj·δt/C_δ)·Σ_j |W(s_j,t)|²/s_j`, `C_δ = 0.776`. A unit sine
 //!   inside the band gives about 0.988·A²/2.
 //! - Distance domain: windows of 5 m every 1.25 m (75 % overlap) from the start of the

@@ -3,7 +3,10 @@
 
 use std::path::Path;
 
-use panhead_datasets::{simulate, speed_sweep, RunConfig, StaggerValidation};
+use panhead_datasets::{
+    dispersion, simulate, speed_sweep, DispersionCase, DispersionConfig, Randomness, RunConfig,
+    StaggerValidation,
+};
 use serde::{Deserialize, Serialize};
 
 use super::plot::{self, Figure, Mark, Panel, Series};
@@ -39,6 +42,8 @@ pub struct Extra {
     pub fig08: Fig08,
     /// Fig. 18.
     pub fig18: Fig18,
+    /// Fig. 17: the dispersion study's cases.
+    pub fig17: Vec<DispersionCase>,
 }
 
 /// Runs (or reads back from `cache/`) the simulations of Figs. 8 and 18.
@@ -104,7 +109,30 @@ pub fn simulations(
             f
         }
     };
-    Ok(Extra { fig08, fig18 })
+    let p17 = cache.join("fig17.json");
+    let fig17 = match read_json::<Vec<DispersionCase>>(&p17)? {
+        Some(f) => f,
+        None => {
+            progress.stage(&format!(
+                "figures: Fig. 17's dispersion ({} simulations)",
+                profile.fig17_simulations()
+            ));
+            let config = DispersionConfig {
+                speeds: profile.speeds_kmh.clone(),
+                runs: profile.fig17_runs,
+                seed: profile.seed,
+                ..DispersionConfig::default()
+            };
+            let f = dispersion(&profile.setup, &config, threads, &|_, _| {})?;
+            write_json(&p17, &f)?;
+            f
+        }
+    };
+    Ok(Extra {
+        fig08,
+        fig18,
+        fig17,
+    })
 }
 
 /// Draws every figure into `dir/figures`; returns `(caption, stem)` per figure.
@@ -127,6 +155,10 @@ pub fn draw_all(
         (
             "Fig. 11: Rt_stag extremes (mean relative maxima and minima, leading strip) against St_amp, Scenario 1 runs.".to_string(),
             fig11(dir, profile)?,
+        ),
+        (
+            "Fig. 17: Rt_stag of the leading strip under the installation's randomness (0.2 m centred stagger, constant speed): mean ± 2σ across the runs with the vertical randomness alone (masts, droppers, wear) and with the arms' lateral scatter added.".to_string(),
+            fig17(&extra.fig17),
         ),
         (
             "Fig. 18: mean relative maximum of Rt_stag against speed (0.2 m centred stagger), beside the paper's values.".to_string(),
@@ -248,6 +280,60 @@ fn fig11(dir: &Path, profile: &Profile) -> Result<Figure, CliError> {
             s,
         )],
     })
+}
+
+fn fig17(cases: &[DispersionCase]) -> Figure {
+    let band = |c: &DispersionCase, name: &str, sign: f64, mark: Mark| {
+        series(
+            &format!("{name} {} 2σ", if sign > 0.0 { "+" } else { "−" }),
+            c.x_m
+                .iter()
+                .zip(c.mean.iter().zip(&c.std))
+                .map(|(&x, (m, s))| (x, m + sign * 2.0 * s))
+                .collect(),
+            mark,
+        )
+    };
+    let mut speeds: Vec<f64> = cases.iter().map(|c| c.speed_kmh).collect();
+    speeds.dedup();
+    let panels = speeds
+        .iter()
+        .map(|&v| {
+            let find = |r: Randomness| cases.iter().find(|c| c.speed_kmh == v && c.randomness == r);
+            let mut s = Vec::new();
+            if let Some(c) = find(Randomness::Both) {
+                s.push(series(
+                    "mean, both",
+                    c.x_m.iter().copied().zip(c.mean.iter().copied()).collect(),
+                    Mark::Line,
+                ));
+                s.push(band(c, "both", 1.0, Mark::Line));
+                s.push(band(c, "both", -1.0, Mark::Line));
+            }
+            if let Some(c) = find(Randomness::Vertical) {
+                s.push(band(c, "vertical only", 1.0, Mark::Dashed));
+                s.push(band(c, "vertical only", -1.0, Mark::Dashed));
+            }
+            let std = |r: Randomness| find(r).map_or(f64::NAN, |c| c.arm_std[0]);
+            xy(
+                &format!(
+                    "{v} km/h: std at the arms {:.3} vertical, {:.3} lateral, {:.3} both",
+                    std(Randomness::Vertical),
+                    std(Randomness::Lateral),
+                    std(Randomness::Both)
+                ),
+                "x (m)",
+                "Rt_stag (leading)",
+                s,
+            )
+        })
+        .collect::<Vec<_>>();
+    Figure {
+        name: "fig17".into(),
+        grid: (panels.len().max(1), 1),
+        panel_size: (900, 320),
+        panels,
+    }
 }
 
 fn fig18(f: &Fig18) -> Figure {

@@ -284,7 +284,7 @@ fn claim(dir: &Path, profile: &Profile) -> Result<(), CliError> {
     })?;
     match std::fs::read_to_string(&path) {
         Ok(text) => {
-            let found: Profile = serde_json::from_str(&text).map_err(|e| CliError::Input {
+            let found = Profile::from_json(&text).map_err(|e| CliError::Input {
                 path: path.clone(),
                 line: 0,
                 message: format!("not a reproduce profile: {e}"),

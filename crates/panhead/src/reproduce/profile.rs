@@ -49,6 +49,9 @@ pub struct Profile {
     pub importance_repeats: usize,
     /// Speeds of Fig. 18's sweep (km/h), centred 0.2 m stagger, at most 16.
     pub sweep_speeds_kmh: Vec<f64>,
+    /// Simulations per case and speed of Fig. 17's dispersion study (the paper: 100),
+    /// 2 to 1000; at the profile's speeds.
+    pub fig17_runs: usize,
     /// The line, pantograph, integration and processing of every simulation.
     pub setup: StudySetup,
 }
@@ -78,6 +81,7 @@ impl Profile {
             },
             importance_repeats: 2,
             sweep_speeds_kmh: vec![100.0, 200.0, 300.0],
+            fig17_runs: 3,
             setup: StudySetup::default(),
         }
     }
@@ -98,6 +102,7 @@ impl Profile {
             },
             importance_repeats: 5,
             sweep_speeds_kmh: vec![40.0, 70.0, 100.0, 150.0, 200.0, 250.0, 300.0],
+            fig17_runs: 20,
             ..Self::smoke()
         }
     }
@@ -115,8 +120,19 @@ impl Profile {
                 regression: 150,
                 classification: 100,
             },
+            fig17_runs: 100,
             ..Self::quick()
         }
+    }
+
+    /// Parses a stored profile (`profile.json`), one written before a setting existed
+    /// read as it was made ([`StudySetup::legacy_json`]).
+    pub fn from_json(text: &str) -> Result<Self, serde_json::Error> {
+        let mut value: serde_json::Value = serde_json::from_str(text)?;
+        if let Some(setup) = value.get_mut("setup") {
+            StudySetup::legacy_json(setup);
+        }
+        serde_json::from_value(value)
     }
 
     /// A profile by name.
@@ -131,9 +147,15 @@ impl Profile {
         }
     }
 
-    /// Simulations in all.
+    /// Simulations of the datasets in all (Fig. 17's study adds
+    /// [`Profile::fig17_simulations`]).
     pub fn simulations(&self) -> u64 {
         self.speeds_kmh.len() as u64 * (self.runs.sc1 + self.runs.sc2 + self.runs.sc3)
+    }
+
+    /// Simulations of Fig. 17's study: three cases at each speed.
+    pub fn fig17_simulations(&self) -> u64 {
+        (self.speeds_kmh.len() * 3 * self.fig17_runs) as u64
     }
 
     /// Checks every field (the setup is checked with the scenarios).
@@ -191,6 +213,9 @@ impl Profile {
             if !(1..=10_000).contains(&n) {
                 return bad(field, n.to_string(), "1 to 10000");
             }
+        }
+        if !(2..=1000).contains(&self.fig17_runs) {
+            return bad("fig17_runs", self.fig17_runs.to_string(), "2 to 1000");
         }
         if !(1..=100).contains(&self.importance_repeats) {
             return bad(

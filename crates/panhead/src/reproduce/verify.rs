@@ -185,7 +185,7 @@ fn read_dataset(dir: &Path, sc: &str, speed: f64) -> Result<Published, CliError>
         }
         Err(source) => return Err(CliError::Io { path, source }),
     };
-    let m: Manifest = serde_json::from_str(&text)
+    let m = Manifest::from_json(&text)
         .map_err(|e| incomplete(format!("not a dataset manifest: {e}")))?;
     if !m.complete {
         return Err(incomplete(
@@ -269,7 +269,7 @@ pub fn verify(
     };
     let text = std::fs::read_to_string(&profile_path)
         .map_err(|_| not_study("missing or unreadable: not a `panhead reproduce` folder"))?;
-    let profile: Profile = serde_json::from_str(&text)
+    let profile = Profile::from_json(&text)
         .map_err(|e| not_study(&format!("not a reproduce profile: {e}")))?;
     let sums_path = dir.join(CHECKSUMS);
     let sums: Checksums = match std::fs::read_to_string(&sums_path) {
