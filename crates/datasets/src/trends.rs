@@ -774,7 +774,8 @@ mod tests {
             cs.iter().find(|c| c.quantity.contains(q)).unwrap().clone()
         };
         assert!((value(&checks, "over vertical alone").value - 0.10 / 0.03).abs() < 1e-12);
-        // Today's model at 300 km/h (issue #34): each statement fails where it should.
+        // The model with the paper's 5–50 Hz band (issue #34): each statement fails where
+        // it should.
         let bad = [
             case(Vertical, 100.0, 0.031),
             case(Lateral, 100.0, 0.112),

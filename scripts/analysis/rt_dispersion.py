@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""Fig. 17-style dispersion of Rt_stag and the per-arm deviation error, from datasets the
+`panhead` binary makes: the measurements of docs/lateral-signal.md.
+
+Usage:
+  python3 scripts/analysis/rt_dispersion.py fig17 SPEED [TOML LINE ...]
+      Nominal 0.2 m centred stagger at constant speed, 30 runs (seed 5) for each case
+      (vertical randomness only, lateral scatter only, both); prints the std across runs
+      of Table 4's leading_rt at each arm, averaged over the arms, and the rms per-arm
+      deviation error.
+  python3 scripts/analysis/rt_dispersion.py arms SPEED COUNT VARIANT [TOML LINE ...]
+      Issue #28's setup: Sc2 with disturbed_arms = 3, every variant named alike (seed 7);
+      VARIANT is as_is, no_droppers or all_off. Prints the rms and robust (1.4826 MAD)
+      per-arm deviation error and the false detections per run.
+
+Extra TOML lines are appended to the scenario file, e.g.
+  '[setup.processing.band]' 'fmin = 5.0' 'fmax = 50.0' 'dj = 0.0833333333333'
+The binary is $PANHEAD (default target/release/panhead), the folders go under
+$OUT (default rt-dispersion/); a rerun resumes the datasets already made.
+"""
+import glob
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+PANHEAD = os.environ.get("PANHEAD", "target/release/panhead")
+OUT = os.environ.get("OUT", "rt-dispersion")
+
+FIG17_HEAD = (
+    'name = "fig17"\nspeed_std_kmh = 0.0\n[stagger]\nrule = "independent"\n'
+    "amplitude = [0.2, 0.2]\ncentre = [0.0, 0.0]\n"
+)
+NO_VERTICAL = (
+    "[installation]\nmast_height_std = 0.0\ndropper_length_std = 0.0\n"
+    "[installation.wear]\nmax_depth = 0.0\nrms_depth = 0.0\n"
+)
+FIG17_CASES = {
+    "vertical": "[installation]\nsteady_arm_lateral_std_ratio = 0.0\n",
+    "lateral": NO_VERTICAL,
+    "both": "",
+}
+ARM_VARIANTS = {
+    "as_is": "",
+    "no_droppers": "[installation]\ndropper_length_std = 0.0\n",
+    "all_off": "speed_std_kmh = 0.0\n" + NO_VERTICAL,
+}
+
+
+def generate(tag, text, speed, count, seed):
+    folder = os.path.join(OUT, tag)
+    os.makedirs(OUT, exist_ok=True)
+    with open(folder + ".toml", "w") as f:
+        f.write(text)
+    subprocess.run(
+        [PANHEAD, "dataset", "generate", "--scenario", folder + ".toml", "--speed", str(speed),
+         "--count", str(count), "--seed", str(seed), "--out", folder],
+        check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return [json.load(open(p)) for p in sorted(glob.glob(folder + "/runs/*.json"))]
+
+
+def deviation_errors(records):
+    """(estimate − truth) per Table 4 row, the estimate the mean of both strips' columns."""
+    return np.array([
+        (row["features"][9] + row["features"][10]) / 2 - r["arms"][row["arm"]]["deviation_m"]
+        for r in records for row in r["table4"]
+    ])
+
+
+def fig17(speed, extra):
+    for case, lines in FIG17_CASES.items():
+        records = generate(f"fig17_{case}_{speed}", FIG17_HEAD + lines + extra, speed, 30, 5)
+        by_arm = {}
+        for r in records:
+            for row in r["table4"]:
+                by_arm.setdefault(round(r["arms"][row["arm"]]["x_m"]), []).append(row["features"][0])
+        kept = [v for v in by_arm.values() if len(v) >= 0.8 * len(records)]
+        std = np.mean([np.std(v, ddof=1) for v in kept])
+        mean_abs = np.mean([abs(np.mean(v)) for v in kept])
+        e = deviation_errors(records) * 1000
+        print(f"{speed} km/h {case:8}: Rt_stag std at the arms {std:.3f}, mean |Rt_stag| "
+              f"{mean_abs:.2f}, per-arm deviation error {np.sqrt(np.mean(e ** 2)):.1f} mm rms "
+              f"({len(kept)} arms)")
+
+
+def arms(speed, count, variant, extra):
+    text = 'name = "sc2noise"\ndisturbed_arms = 3\n' + ARM_VARIANTS[variant] + extra
+    records = generate(f"arms_{variant}_{speed}", text, speed, count, 7)
+    e = deviation_errors(records) * 1000
+    robust = 1.4826 * np.median(np.abs(e - np.median(e)))
+    false = np.mean([sum(d["matched_arm"] is None for d in r["detected"]) for r in records])
+    print(f"{speed} km/h {variant}: {np.sqrt(np.mean(e ** 2)):.1f} mm rms, robust {robust:.1f} mm, "
+          f"{false:.2f} false detections per run ({len(e)} arms)")
+
+
+def main(argv):
+    if len(argv) >= 2 and argv[0] == "fig17":
+        fig17(argv[1], "\n".join(argv[2:]) + "\n")
+    elif len(argv) >= 4 and argv[0] == "arms":
+        arms(argv[1], argv[2], argv[3], "\n".join(argv[4:]) + "\n")
+    else:
+        sys.exit(__doc__)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
