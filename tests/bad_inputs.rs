@@ -426,6 +426,15 @@ const CASES: &[Case] = &[
         no_output: Some("rp4"),
     },
     Case {
+        files: &[(
+            "rp7.toml",
+            "[models]\nregression = 6\nclassification = 6\narm_lateral = 0\n",
+        )],
+        args: &["reproduce", "--config", "{d}/rp7.toml", "--out", "{d}/rp7"],
+        needle: "`models.arm_lateral` = 0",
+        no_output: Some("rp7"),
+    },
+    Case {
         files: &[("rp6.toml", "fig17_runs = 1\n")],
         args: &["reproduce", "--config", "{d}/rp6.toml", "--out", "{d}/rp6"],
         needle: "`fig17_runs` = 1",

@@ -128,6 +128,19 @@ fn a_variable_speed_recording_is_diagnosed() {
         assert_eq!(a["faulty_f2"], p >= a["f2_threshold"].as_f64().unwrap());
         assert!(a["support_m"].is_null());
         assert!(["peak", "notch"].contains(&a["kind"].as_str().unwrap()));
+        // `M_y`: the deviation, its interval around it, the position nominal + deviation.
+        let (y0, dev) = (
+            a["nominal_y_m"].as_f64().unwrap(),
+            a["deviation_m"].as_f64().unwrap(),
+        );
+        assert!(dev.abs() < 0.3, "{a}");
+        assert!((a["lateral_m"].as_f64().unwrap() - (y0 + dev)).abs() < 1e-12);
+        let i = a["deviation_interval_m"].as_array().unwrap();
+        let (lo, hi) = (i[0].as_f64().unwrap(), i[1].as_f64().unwrap());
+        assert!(
+            lo < dev && dev < hi && ((dev - lo) - (hi - dev)).abs() < 1e-12,
+            "{a}"
+        );
     }
     // The CSV outputs.
     let sections_csv = std::fs::read_to_string(&csv_out).unwrap();
@@ -135,7 +148,9 @@ fn a_variable_speed_recording_is_diagnosed() {
         "from_m,to_m,mean_speed_kmh,model_speed_kmh,st_amp_m,st_amp_cv_rmse_m,st_ct_m,st_ct_cv_rmse_m,arms\n"
     ));
     let arms_csv = std::fs::read_to_string(dir.join("diag.arms.csv")).unwrap();
-    assert!(arms_csv.starts_with("section,x_m,kind,support_m,p_faulty,faulty_f1,faulty_f2\n"));
+    assert!(arms_csv.starts_with(
+        "section,x_m,kind,support_m,p_faulty,faulty_f1,faulty_f2,nominal_y_m,deviation_m,lateral_m,deviation_lo_m,deviation_hi_m\n"
+    ));
     assert_eq!(arms_csv.lines().count(), arms.len() + 1);
     // The Parquet recording gives the same diagnosis; with the survey each arm is named.
     let o = infer("signals.parquet", &["--json"]);
@@ -148,8 +163,22 @@ fn a_variable_speed_recording_is_diagnosed() {
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("section 0: 27.5–192.5 m"), "{text}");
     assert!(text.contains("p_faulty"), "{text}");
-    // A models folder whose st_amp file holds the st_ct model is refused, naming it.
+    // A models folder made before `M_y` still diagnoses, without the deviations.
     let models = study.join("models");
+    for f in std::fs::read_dir(&models).unwrap().flatten() {
+        if f.file_name().to_string_lossy().starts_with("my_") {
+            std::fs::rename(f.path(), dir.join(f.file_name())).unwrap();
+        }
+    }
+    let o = infer("signals.csv", &["--json"]);
+    let old: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let a = &old["arms"][0];
+    assert!(
+        a["deviation_m"].is_null() && a["deviation_interval_m"].is_null(),
+        "{a}"
+    );
+    assert_eq!(a["p_faulty"], d["arms"][0]["p_faulty"]);
+    // A models folder whose st_amp file holds the st_ct model is refused, naming it.
     let (amp, ct) = (
         models.join("st_amp_300.model.json"),
         models.join("st_ct_300.model.json"),

@@ -62,7 +62,18 @@ fn a_small_study_end_to_end() {
 
     // The contract: exactly these keys, speeds as strings.
     let r = results(&dir);
-    assert_eq!(keys(&r), ["profile", "sa", "st_amp", "st_ct", "timings_s"]);
+    assert_eq!(
+        keys(&r),
+        [
+            "arm_lateral",
+            "profile",
+            "sa",
+            "sa_paper8",
+            "st_amp",
+            "st_ct",
+            "timings_s"
+        ]
+    );
     assert_eq!(r["profile"], "tiny");
     for model in ["st_amp", "st_ct"] {
         assert_eq!(keys(&r[model]), ["200", "300"]);
@@ -80,6 +91,42 @@ fn a_small_study_end_to_end() {
         }
     }
     for speed in ["200", "300"] {
+        let m = &r["arm_lateral"][speed];
+        assert_eq!(
+            keys(m),
+            [
+                "cv_arms",
+                "cv_deviation_rmse_m",
+                "cv_deviation_rmse_m_ci95",
+                "cv_position_rmse_m",
+                "cv_position_rmse_m_ci95",
+                "interval_coverage",
+                "interval_half_width_m",
+                "leader",
+                "physics_deviation_rmse_m",
+                "physics_deviation_rmse_m_ci95",
+                "sc3_arms",
+                "sc3_deviation_rmse_m",
+                "sc3_deviation_rmse_m_ci95",
+            ]
+        );
+        // Metres: an arm's deviation is read to millimetres or centimetres.
+        for k in [
+            "cv_deviation_rmse_m",
+            "sc3_deviation_rmse_m",
+            "physics_deviation_rmse_m",
+        ] {
+            let v = m[k].as_f64().unwrap();
+            assert!(v > 1e-4 && v < 0.2, "{speed} {k}: {v}");
+            let ci = &m[format!("{k}_ci95")];
+            assert!(ci[0].as_f64().unwrap() <= v && v <= ci[1].as_f64().unwrap());
+        }
+        assert_eq!(m["cv_position_rmse_m"], m["cv_deviation_rmse_m"]);
+        let c = m["interval_coverage"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&c) && m["interval_half_width_m"].as_f64().unwrap() > 0.0);
+    }
+    for speed in ["200", "300"] {
+        assert_eq!(keys(&r["sa_paper8"][speed]), keys(&r["sa"][speed]));
         let m = &r["sa"][speed];
         assert_eq!(
             keys(m),
@@ -106,7 +153,14 @@ fn a_small_study_end_to_end() {
 
     // The report puts the paper's numbers beside ours, and shows every figure.
     let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
-    for needle in ["4.9 [4.3, 5.3]", "0.952", "| M_St_amp | 200 |", "Fig. 22"] {
+    for needle in [
+        "4.9 [4.3, 5.3]",
+        "0.952",
+        "| M_St_amp | 200 |",
+        "Fig. 22",
+        "`M_y`",
+        "sa_paper8",
+    ] {
         assert!(report.contains(needle), "report lacks {needle}");
     }
     let figures = [
@@ -138,7 +192,7 @@ fn a_small_study_end_to_end() {
         stderr(&o)
     );
     let again = results(&dir);
-    for model in ["st_amp", "st_ct", "sa"] {
+    for model in ["st_amp", "st_ct", "sa", "sa_paper8", "arm_lateral"] {
         assert_eq!(again[model], r[model], "{model}");
     }
 

@@ -11,7 +11,8 @@ Usage:
   python3 scripts/analysis/rt_dispersion.py arms SPEED COUNT VARIANT [TOML LINE ...]
       Issue #28's setup: Sc2 with disturbed_arms = 3, every variant named alike (seed 7);
       VARIANT is as_is, no_droppers or all_off. Prints the rms and robust (1.4826 MAD)
-      per-arm deviation error and the false detections per run.
+      per-arm deviation error, the false detections per run, the share of arms missed,
+      the faulty arms detected and the arms placed on the comb of the spans.
 
 Extra TOML lines are appended to the scenario file, e.g.
   '[setup.processing.band]' 'fmin = 5.0' 'fmax = 50.0' 'dj = 0.0833333333333'
@@ -91,8 +92,15 @@ def arms(speed, count, variant, extra):
     e = deviation_errors(records) * 1000
     robust = 1.4826 * np.median(np.abs(e - np.median(e)))
     false = np.mean([sum(d["matched_arm"] is None for d in r["detected"]) for r in records])
+    found = [{d["matched_arm"] for d in r["detected"]} - {None} for r in records]
+    arms_total = sum(len(r["arms"]) for r in records)
+    missed = 100 * (1 - sum(len(f) for f in found) / arms_total)
+    faulty = [(i in f) for r, f in zip(records, found) for i, a in enumerate(r["arms"]) if a["faulty"]]
+    placed = sum(d.get("placed", False) and d["matched_arm"] is not None
+                 for r in records for d in r["detected"])
     print(f"{speed} km/h {variant}: {np.sqrt(np.mean(e ** 2)):.1f} mm rms, robust {robust:.1f} mm, "
-          f"{false:.2f} false detections per run ({len(e)} arms)")
+          f"{false:.2f} false detections per run, {missed:.1f} % of arms missed, "
+          f"{sum(faulty)}/{len(faulty)} faulty arms detected, {placed} placed ({len(e)} arms)")
 
 
 def main(argv):

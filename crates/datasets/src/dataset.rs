@@ -109,6 +109,10 @@ pub struct DetectionStats {
     pub arms: u64,
     /// Of them, not detected.
     pub arms_missed: u64,
+    /// Of the detected, placed on the comb of the spans rather than found as an extremum
+    /// of `Rt_stag` (`detection_one_per_span`); 0 in manifests made before.
+    #[serde(default)]
+    pub arms_placed: u64,
     /// Faulty arms.
     pub faulty_arms: u64,
     /// Of them, detected.
@@ -127,6 +131,11 @@ impl DetectionStats {
         self.arms += r.arms.len() as u64;
         let found: Vec<usize> = r.detected.iter().filter_map(|d| d.matched_arm).collect();
         self.arms_missed += (r.arms.len() - found.len()) as u64;
+        self.arms_placed += r
+            .detected
+            .iter()
+            .filter(|d| d.placed && d.matched_arm.is_some())
+            .count() as u64;
         self.faulty_arms += r.arms.iter().filter(|a| a.faulty).count() as u64;
         self.faulty_found += found.iter().filter(|&&i| r.arms[i].faulty).count() as u64;
         self.false_detections += r
@@ -342,6 +351,13 @@ fn read_runs(dir: &Path, clean: bool) -> Result<Runs, DatasetError> {
 
 fn read_records(dir: &Path) -> Result<BTreeMap<u64, RunRecord>, DatasetError> {
     Ok(read_runs(dir, true)?.records)
+}
+
+/// The finished run records of dataset folder `dir` (`runs/*.json`), by index, the folder
+/// left as it is: each arm's truth beside its Table 4 row, for models whose target is
+/// not in the tables (the arm's deviation).
+pub fn records(dir: &Path) -> Result<BTreeMap<u64, RunRecord>, DatasetError> {
+    Ok(read_runs(dir, false)?.records)
 }
 
 /// Refuses a record that is not the draw `spec` makes for its index (a record of another

@@ -44,6 +44,11 @@ pub struct StudySetup {
     /// [`DEFAULT_SATURATION`]; files written before it existed (manifests, profiles) read
     /// as `None` ([`StudySetup::legacy_json`]).
     pub deviation_saturation_m: Option<[f64; 2]>,
+    /// Steady-arm detection keeps at most one arm per span of the line, on a comb fitted
+    /// to the run ([`panhead_features::one_per_span`]); `false`: every extremum that
+    /// passes the thresholds (the paper's rule). Default `true`; files written before it
+    /// existed read as `false` ([`StudySetup::legacy_json`]).
+    pub detection_one_per_span: bool,
 }
 
 /// The default `deviation_saturation_m`: `y₀` of `rt = g·artanh(y/y₀)` fitted (least
@@ -64,6 +69,7 @@ impl Default for StudySetup {
             detection_prominence: 0.15,
             detection_width: 10.0,
             deviation_saturation_m: Some(DEFAULT_SATURATION),
+            detection_one_per_span: true,
         }
     }
 }
@@ -79,14 +85,17 @@ impl StudySetup {
         })
     }
 
-    /// Reads a setup written as JSON before `deviation_saturation_m` existed as the
-    /// straight-line reading it was made with: the key, when missing from the object
-    /// `setup`, is set to `null`. Readers of stored manifests and profiles call this
-    /// first; files a user writes (TOML) take the current default instead.
+    /// Reads a setup written as JSON before `deviation_saturation_m` or
+    /// `detection_one_per_span` existed as what it was made with: a missing key of the
+    /// object `setup` is set to `null` (the straight-line reading) or `false` (every
+    /// extremum). Readers of stored manifests and profiles call this first; files a user
+    /// writes (TOML) take the current defaults instead.
     pub fn legacy_json(setup: &mut serde_json::Value) {
         if let Some(map) = setup.as_object_mut() {
             map.entry("deviation_saturation_m")
                 .or_insert(serde_json::Value::Null);
+            map.entry("detection_one_per_span")
+                .or_insert(serde_json::Value::Bool(false));
         }
     }
 
@@ -113,11 +122,15 @@ impl StudySetup {
         Ok(())
     }
 
-    fn detection(&self) -> DetectionConfig {
+    /// The steady-arm detection this setup asks for.
+    pub fn detection(&self) -> DetectionConfig {
         DetectionConfig {
             min_prominence: self.detection_prominence,
             min_width: self.detection_width,
             spacing: self.processing.window.hop(),
+            span: self
+                .detection_one_per_span
+                .then_some(self.line.catenary.geometry.span_length),
         }
     }
 }
@@ -142,6 +155,10 @@ pub struct Detection {
     pub kind: Extremum,
     /// The true arm it matches (index into the arms), if any.
     pub matched_arm: Option<usize>,
+    /// Placed on the comb of the line's spans where `Rt_stag` showed no extremum
+    /// (`detection_one_per_span`), rather than found; `false` in records made before.
+    #[serde(default)]
+    pub placed: bool,
 }
 
 /// What one simulation gives.
@@ -452,6 +469,7 @@ pub(crate) fn process(
             x_m: d.position,
             kind: d.kind,
             matched_arm: best,
+            placed: d.placed,
         });
     }
     let hits: Vec<_> = matched.iter().map(|(_, d)| *d).collect();
@@ -593,17 +611,20 @@ mod tests {
         StudySetup::legacy_json(&mut value);
         let today: StudySetup = serde_json::from_value(value.clone()).unwrap();
         assert_eq!(today.deviation_saturation_m, Some(DEFAULT_SATURATION));
-        // Written before it existed: the straight line it was made with.
-        value
-            .as_object_mut()
-            .unwrap()
-            .remove("deviation_saturation_m");
+        assert!(today.detection_one_per_span);
+        assert_eq!(today.detection().span, Some(55.0));
+        // Written before they existed: the straight line and every extremum.
+        for key in ["deviation_saturation_m", "detection_one_per_span"] {
+            value.as_object_mut().unwrap().remove(key);
+        }
         StudySetup::legacy_json(&mut value);
         let old: StudySetup = serde_json::from_value(value).unwrap();
         assert_eq!(old.deviation_saturation_m, None);
+        assert!(!old.detection_one_per_span && old.detection().span.is_none());
         // A file a user writes takes today's default for what it leaves out.
         let user: StudySetup = toml::from_str("[processing.band]\nfmin = 8.0\n").unwrap();
         assert_eq!(user.deviation_saturation_m, Some(DEFAULT_SATURATION));
+        assert!(user.detection_one_per_span);
         let bad: StudySetup = toml::from_str("deviation_saturation_m = [0.46, 0.05]\n").unwrap();
         assert!(bad
             .validate()

@@ -15,6 +15,10 @@
 //!   "dominant peaks" are the two largest local maxima of the density.
 //! - Relative extrema of `Rt_stag` (features 7–8): local maxima (of `Rt` or `−Rt`) with
 //!   prominence ≥ 0.2; their `Rt` values are averaged; with none, the mean of `Rt`.
+//! - Steady arms: every peak and notch of `Rt_stag` past the thresholds (the paper's
+//!   rule), or, with [`DetectionConfig::span`], at most one per span on a comb fitted to
+//!   the detections ([`one_per_span`], [`comb_phase`]) and an arm `placed` at each tooth
+//!   inside the signal that kept none.
 //!
 //! ## Example
 //! ```
@@ -44,8 +48,9 @@ pub mod table3;
 pub use error::FeatureError;
 pub use peaks::{find_peaks, local_maxima, Peak};
 pub use steady_arm::{
-    check_saturation, detect_steady_arms, fit_saturation, table4, table4_deviation,
-    table4_deviation_names, table4_names, DetectionConfig, Extremum, SteadyArm,
+    check_saturation, comb_phase, detect_steady_arms, fit_saturation, one_per_span, table4,
+    table4_deviation, table4_deviation_names, table4_names, DetectionConfig, Extremum, SteadyArm,
+    COMB_MIN_DETECTIONS,
 };
 pub use strip::StripSignals;
 pub use table::FeatureTable;

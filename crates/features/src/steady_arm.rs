@@ -15,15 +15,21 @@ pub struct DetectionConfig {
     pub min_width: f64,
     /// Spacing of the window grid (m).
     pub spacing: f64,
+    /// The line's span (m) when its supports are evenly spaced: at most one detection per
+    /// span is kept, on a comb of that period fitted to the run ([`one_per_span`]), and
+    /// an arm is placed at every tooth that kept none (prominence 0). `None`: every
+    /// extremum that passes the thresholds (the paper's rule).
+    pub span: Option<f64>,
 }
 
 impl Default for DetectionConfig {
-    /// Prominence ≥ 0.15, width ≥ 10 m, windows every 1.25 m.
+    /// Prominence ≥ 0.15, width ≥ 10 m, windows every 1.25 m, no span rule.
     fn default() -> Self {
         Self {
             min_prominence: 0.15,
             min_width: 10.0,
             spacing: 1.25,
+            span: None,
         }
     }
 }
@@ -51,6 +57,9 @@ pub struct SteadyArm {
     pub prominence: f64,
     /// Width at half prominence (m).
     pub width: f64,
+    /// Placed on a tooth of the comb of the spans that kept no extremum, rather than
+    /// found (then prominence and width are 0; [`DetectionConfig::span`]).
+    pub placed: bool,
 }
 
 /// Detects steady arms on `rt` (one value per window, the first at `first_position` m),
@@ -60,12 +69,17 @@ pub fn detect_steady_arms(
     first_position: f64,
     config: &DetectionConfig,
 ) -> Result<Vec<SteadyArm>, FeatureError> {
-    if !(config.spacing > 0.0) || !config.spacing.is_finite() {
-        return Err(FeatureError::InvalidParameter {
-            field: "spacing".into(),
-            value: config.spacing,
-            allowed: "finite and > 0".into(),
-        });
+    for (field, value) in [("spacing", Some(config.spacing)), ("span", config.span)] {
+        match value {
+            Some(v) if !(v > 0.0) || !v.is_finite() => {
+                return Err(FeatureError::InvalidParameter {
+                    field: field.into(),
+                    value: v,
+                    allowed: "finite and > 0".into(),
+                })
+            }
+            _ => {}
+        }
     }
     let min_width = config.min_width / config.spacing;
     let mut arms = Vec::new();
@@ -78,11 +92,120 @@ pub fn detect_steady_arms(
                 kind,
                 prominence: p.prominence,
                 width: p.width * config.spacing,
+                placed: false,
             });
         }
     }
     arms.sort_by_key(|a| a.window);
-    Ok(arms)
+    Ok(match config.span {
+        Some(span) => comb_arms(arms, span, first_position, config.spacing, rt.len()),
+        None => arms,
+    })
+}
+
+/// The fewest detections a comb is fitted to: below this many, [`detect_steady_arms`]
+/// keeps what it found and places nothing.
+pub const COMB_MIN_DETECTIONS: usize = 3;
+
+/// Where the teeth of a comb of period `span` (m) through the detections `arms` stand:
+/// the phase `x0` (m, in `(-span/2, span/2]`) with a tooth at every `x0 + k·span`. It is
+/// the prominence-weighted circular mean of the positions, refined on the detections
+/// within a quarter span of the first estimate; `None` without a detection of positive
+/// prominence.
+pub fn comb_phase(arms: &[SteadyArm], span: f64) -> Option<f64> {
+    use std::f64::consts::TAU;
+    let phase = |keep: &dyn Fn(&SteadyArm) -> bool| {
+        let (mut s, mut c) = (0.0, 0.0);
+        for a in arms.iter().filter(|a| keep(a)) {
+            let t = TAU * a.position / span;
+            s += a.prominence * t.sin();
+            c += a.prominence * t.cos();
+        }
+        (s != 0.0 || c != 0.0).then(|| s.atan2(c) * span / TAU)
+    };
+    let first = phase(&|_| true)?;
+    Some(phase(&|a| tooth_offset(a.position, first, span).abs() <= span / 4.0).unwrap_or(first))
+}
+
+/// Signed distance (m) of `x` from the nearest tooth of the comb `x0 + k·span`.
+fn tooth_offset(x: f64, x0: f64, span: f64) -> f64 {
+    let d = (x - x0) / span;
+    (d - d.round()) * span
+}
+
+/// Keeps at most one of `arms` per span: steady arms stand one per span, so the
+/// detections lie on a comb of period `span` (m, phase [`comb_phase`]). Each tooth keeps
+/// its most prominent detection within a quarter span; detections farther from every
+/// tooth are dropped. Returns them by position.
+pub fn one_per_span(arms: Vec<SteadyArm>, span: f64) -> Vec<SteadyArm> {
+    let Some(x0) = comb_phase(&arms, span) else {
+        return arms;
+    };
+    let mut teeth: std::collections::BTreeMap<i64, SteadyArm> = Default::default();
+    for a in arms {
+        if tooth_offset(a.position, x0, span).abs() > span / 4.0 {
+            continue;
+        }
+        let tooth = ((a.position - x0) / span).round() as i64;
+        let slot = teeth.entry(tooth).or_insert(a);
+        if a.prominence > slot.prominence {
+            *slot = a;
+        }
+    }
+    teeth.into_values().collect()
+}
+
+/// [`one_per_span`], then an arm placed at every tooth of the comb inside the signal
+/// (`n` windows from `first_position`, `spacing` apart) that kept no detection: its
+/// window is the tooth's, its kind alternates with the nearest detection's (arms zig-zag),
+/// its prominence and width are 0 and it is marked `placed`. Needs
+/// [`COMB_MIN_DETECTIONS`] detections; with fewer, returns them as found. The kinds of
+/// the found detections are not required to alternate: on a line of little stagger the
+/// extrema follow the arms' deviations, not the zig-zag, and still stand at the arms.
+fn comb_arms(
+    found: Vec<SteadyArm>,
+    span: f64,
+    first_position: f64,
+    spacing: f64,
+    n: usize,
+) -> Vec<SteadyArm> {
+    if found.len() < COMB_MIN_DETECTIONS {
+        return found;
+    }
+    let kept = one_per_span(found, span);
+    let Some(x0) = comb_phase(&kept, span) else {
+        return kept;
+    };
+    let tooth = |x: f64| ((x - x0) / span).round() as i64;
+    let last = first_position + (n.max(1) - 1) as f64 * spacing;
+    let mut arms = kept.clone();
+    for k in tooth(first_position)..=tooth(last) {
+        let x = x0 + k as f64 * span;
+        let window = ((x - first_position) / spacing).round();
+        if window < 0.0 || window >= n as f64 || kept.iter().any(|a| tooth(a.position) == k) {
+            continue;
+        }
+        let nearest = kept
+            .iter()
+            .min_by_key(|a| (tooth(a.position) - k).abs())
+            .expect("kept holds at least the comb's detections");
+        let kind = match ((tooth(nearest.position) - k).rem_euclid(2), nearest.kind) {
+            (0, kind) => kind,
+            (_, Extremum::Peak) => Extremum::Notch,
+            (_, Extremum::Notch) => Extremum::Peak,
+        };
+        let window = window as usize;
+        arms.push(SteadyArm {
+            window,
+            position: first_position + window as f64 * spacing,
+            kind,
+            prominence: 0.0,
+            width: 0.0,
+            placed: true,
+        });
+    }
+    arms.sort_by_key(|a| a.window);
+    arms
 }
 
 /// Table 4's feature names for two strips `a` and `b`.

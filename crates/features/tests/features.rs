@@ -3,7 +3,7 @@
 
 use panhead_features::{
     detect_steady_arms, strip_feature_names, table3, table4, table4_names, DetectionConfig,
-    Extremum, FeatureError, FeatureTable, StripSignals, Table3Config,
+    Extremum, FeatureError, FeatureTable, SteadyArm, StripSignals, Table3Config,
 };
 
 const HOP: f64 = 1.25;
@@ -119,6 +119,81 @@ fn steady_arms_at_the_peaks_and_notches() {
     assert!(detect_steady_arms(&spiky, 0.0, &DetectionConfig::default())
         .unwrap()
         .is_empty());
+}
+
+#[test]
+fn one_detection_per_span_on_the_comb_of_the_arms() {
+    use panhead_features::one_per_span;
+    let arm = |position: f64, prominence: f64, kind| SteadyArm {
+        window: (position / HOP).round() as usize,
+        position,
+        kind,
+        prominence,
+        width: 20.0,
+        placed: false,
+    };
+    // Arms every 55 m from 30 m, jittered by up to 6 m; a weaker extremum at mid-span
+    // after every third arm and a second one 9 m after arm 5.
+    let jitter = [0.0, 3.0, -6.0, 5.0, -2.0, 6.0, -4.0, 1.0, 0.0, -5.0, 2.0];
+    let mut found = Vec::new();
+    for (k, j) in jitter.iter().enumerate() {
+        let kind = [Extremum::Notch, Extremum::Peak][k % 2];
+        found.push(arm(30.0 + 55.0 * k as f64 + j, 0.6 + 0.02 * k as f64, kind));
+        if k % 3 == 0 {
+            found.push(arm(57.5 + 55.0 * k as f64, 0.25, kind));
+        }
+    }
+    found.push(arm(30.0 + 55.0 * 5.0 + 6.0 + 9.0, 0.3, Extremum::Peak));
+    found.sort_by(|a, b| a.position.total_cmp(&b.position));
+    let kept = one_per_span(found.clone(), 55.0);
+    let at: Vec<f64> = kept.iter().map(|a| a.position).collect();
+    let expect: Vec<f64> = jitter
+        .iter()
+        .enumerate()
+        .map(|(k, j)| 30.0 + 55.0 * k as f64 + j)
+        .collect();
+    assert_eq!(at, expect);
+    // The comb's phase wraps: the same arms shifted to straddle a multiple of the span.
+    let shifted: Vec<SteadyArm> = found
+        .iter()
+        .map(|a| arm(a.position + 25.0, a.prominence, a.kind))
+        .collect();
+    let at: Vec<f64> = one_per_span(shifted, 55.0)
+        .iter()
+        .map(|a| a.position - 25.0)
+        .collect();
+    assert_eq!(at, expect);
+    assert!(one_per_span(Vec::new(), 55.0).is_empty());
+    // Through the detector; a bad span is an error.
+    let rt = strip("leading", 0.4, 0.0, 616).rt_stag().unwrap();
+    let spans = DetectionConfig {
+        span: Some(55.0),
+        ..DetectionConfig::default()
+    };
+    // A clean zig-zag keeps its 13 extrema, and the tooth at 0 m (the signal's first
+    // window, where no extremum can stand) gets a placed arm of the alternating kind.
+    let arms = detect_steady_arms(&rt, 0.0, &spans).unwrap();
+    assert_eq!(arms.len(), 14);
+    assert!(arms[1..].iter().all(|a| !a.placed && a.prominence > 0.7));
+    let p = arms[0];
+    assert!(
+        p.placed && p.position == 0.0 && p.prominence == 0.0,
+        "{p:?}"
+    );
+    assert_eq!((arms[1].kind, p.kind), (Extremum::Notch, Extremum::Peak));
+    // Too few extrema for a comb: what was found, nothing placed.
+    let few: Vec<f64> = rt.iter().take(130).copied().collect();
+    let arms = detect_steady_arms(&few, 0.0, &spans).unwrap();
+    assert_eq!(arms.len(), 2);
+    assert!(arms.iter().all(|a| !a.placed));
+    for bad in [0.0, -55.0, f64::NAN] {
+        let config = DetectionConfig {
+            span: Some(bad),
+            ..DetectionConfig::default()
+        };
+        let e = detect_steady_arms(&rt, 0.0, &config).unwrap_err();
+        assert!(e.to_string().contains("span"), "{e}");
+    }
 }
 
 #[test]

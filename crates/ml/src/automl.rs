@@ -67,7 +67,7 @@ impl AutoMlParams {
             return Err(MlError::InvalidParameter {
                 field: "fold_assignment".into(),
                 value: "stratified".into(),
-                allowed: "`modulo` or `random` for regression".into(),
+                allowed: "`modulo`, `random` or `contiguous` for regression".into(),
             });
         }
         let rows = data.y.len();

@@ -16,6 +16,11 @@ pub enum FoldAssignment {
     /// Per class, a seeded shuffle dealt round-robin, so every fold holds the class ratio
     /// (classification only).
     Stratified,
+    /// Consecutive rows in blocks, in order (scikit-learn's `KFold(shuffle=False)`: the
+    /// first `n mod k` folds take one row more). Rows grouped by origin (the arms of one
+    /// run) stay together but for one group per fold boundary, so a model cannot learn a
+    /// group from its other rows.
+    Contiguous,
 }
 
 impl std::str::FromStr for FoldAssignment {
@@ -25,10 +30,11 @@ impl std::str::FromStr for FoldAssignment {
             "modulo" => Ok(FoldAssignment::Modulo),
             "random" => Ok(FoldAssignment::Random),
             "stratified" => Ok(FoldAssignment::Stratified),
+            "contiguous" => Ok(FoldAssignment::Contiguous),
             other => Err(crate::MlError::InvalidParameter {
                 field: "fold_assignment".into(),
                 value: other.into(),
-                allowed: "`modulo`, `random` or `stratified`".into(),
+                allowed: "`modulo`, `random`, `stratified` or `contiguous`".into(),
             }),
         }
     }
@@ -41,6 +47,12 @@ pub fn assign_folds(y: &[f64], k: usize, scheme: FoldAssignment, seed: u64) -> V
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     match scheme {
         FoldAssignment::Modulo => (0..n).map(|i| i % k).collect(),
+        FoldAssignment::Contiguous => {
+            let (size, extra) = (n / k, n % k);
+            (0..k)
+                .flat_map(|f| std::iter::repeat(f).take(size + usize::from(f < extra)))
+                .collect()
+        }
         FoldAssignment::Random => {
             let mut order: Vec<usize> = (0..n).collect();
             order.shuffle(&mut rng);

@@ -9,6 +9,22 @@ fn modulo_is_row_mod_k() {
 }
 
 #[test]
+fn contiguous_folds_are_scikit_learns_kfold() {
+    // `[k for k, (_, te) in enumerate(KFold(5).split(range(23))) for _ in te]`
+    let sklearn = [
+        0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4,
+    ];
+    assert_eq!(
+        assign_folds(&[0.0; 23], 5, FoldAssignment::Contiguous, 1),
+        sklearn
+    );
+    assert_eq!(
+        "contiguous".parse::<FoldAssignment>().unwrap(),
+        FoldAssignment::Contiguous
+    );
+}
+
+#[test]
 fn random_folds_are_balanced_and_seeded() {
     let y = vec![0.0; 103];
     let f = assign_folds(&y, 10, FoldAssignment::Random, 7);

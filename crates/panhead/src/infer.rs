@@ -21,6 +21,7 @@ use serde::Serialize;
 
 use crate::error::{read_text, CliError};
 use crate::output::{write_file, Out};
+use crate::reproduce::arms::{self, ArmOutcome};
 use crate::reproduce::profile::Profile;
 use crate::reproduce::{ClassifierOutcome, RegressionOutcome};
 
@@ -107,6 +108,14 @@ pub struct ArmEstimate {
     pub faulty_f1: bool,
     /// `p_faulty ≥ f2_threshold`.
     pub faulty_f2: bool,
+    /// Its nominal lateral position (m) under the section's estimated stagger.
+    pub nominal_y_m: f64,
+    /// `M_y`'s deviation from nominal (m); `None` for models made before `M_y`.
+    pub deviation_m: Option<f64>,
+    /// The estimated lateral position (m): nominal plus deviation.
+    pub lateral_m: Option<f64>,
+    /// `M_y`'s 90 % interval of the deviation (m).
+    pub deviation_interval_m: Option<[f64; 2]>,
 }
 
 /// The whole diagnosis.
@@ -135,6 +144,8 @@ struct SpeedModels {
     sa: TrainedModel,
     f1: f64,
     f2: f64,
+    /// `M_y` with its interval's half-width (m), when the folder has it.
+    my: Option<(TrainedModel, f64)>,
 }
 
 fn input(path: &Path, message: impl Into<String>) -> CliError {
@@ -157,6 +168,7 @@ fn load_speed(models: &Path, speed: f64) -> Result<SpeedModels, CliError> {
         // The file's name says what it must predict; the model says what it does.
         let (target, task) = match name {
             "sa" => ("faulty", Task::Classification),
+            "my" => ("deviation_m", Task::Regression),
             _ => (name, Task::Regression),
         };
         if !path.exists() {
@@ -187,7 +199,15 @@ fn load_speed(models: &Path, speed: f64) -> Result<SpeedModels, CliError> {
             .ok_or_else(|| input(&outcome(name), "its CV holds no regression metrics"))
     };
     let sa: ClassifierOutcome = read_json(&outcome("sa"), "a reproduce classifier outcome")?;
+    // `M_y` came later: a folder without it still diagnoses, without the deviations.
+    let my = if models.join(format!("my_{key}.model.json")).exists() {
+        let o: ArmOutcome = read_json(&outcome("my"), "a reproduce M_y outcome")?;
+        Some((model("my")?, o.interval_half_width_m))
+    } else {
+        None
+    };
     Ok(SpeedModels {
+        my,
         st_amp: (model("st_amp")?, rmse("st_amp")?),
         st_ct: (model("st_ct")?, rmse("st_ct")?),
         sa: model("sa")?,
@@ -295,6 +315,7 @@ pub fn diagnose(
             ct,
             &t4,
             &rec.supports_m,
+            setup.line.catenary.geometry.span_length,
             recording,
         )?);
         let ci = |v: f64, r: f64| [v - 1.96 * r, v + 1.96 * r];
@@ -324,6 +345,7 @@ fn arms(
     ct: f64,
     names: &[String],
     supports: &[f64],
+    span: f64,
     path: &Path,
 ) -> Result<Vec<ArmEstimate>, CliError> {
     let rows = section.arm_rows(amp, ct)?;
@@ -331,11 +353,34 @@ fn arms(
         return Ok(Vec::new());
     }
     let p = m.sa.predict(&features_for(&m.sa, names, &rows, path)?)?;
+    let nominal = names
+        .iter()
+        .position(|n| n == "nominal_y_m")
+        .expect("Table 4 names the nominal position");
+    let deviation: Vec<Option<f64>> = match &m.my {
+        Some((model, _)) => {
+            let by_position: Vec<(f64, &[f64])> = section
+                .arms
+                .iter()
+                .zip(&rows)
+                .map(|(a, r)| (a.position, r.as_slice()))
+                .collect();
+            let (values, _) = arms::features(&by_position, section.mean_speed_kmh, span);
+            let my_names = arms::feature_names();
+            let my_rows: Vec<Vec<f64>> =
+                values.chunks(my_names.len()).map(<[f64]>::to_vec).collect();
+            let d = model.predict(&features_for(model, &my_names, &my_rows, path)?)?;
+            d.into_iter().map(Some).collect()
+        }
+        None => vec![None; rows.len()],
+    };
+    let half = m.my.as_ref().map(|(_, h)| *h);
     Ok(section
         .arms
         .iter()
         .zip(p)
-        .map(|(a, p)| ArmEstimate {
+        .zip(rows.iter().zip(deviation))
+        .map(|((a, p), (row, d))| ArmEstimate {
             section: si,
             x_m: a.position,
             kind: a.kind,
@@ -345,6 +390,10 @@ fn arms(
             f2_threshold: m.f2,
             faulty_f1: p >= m.f1,
             faulty_f2: p >= m.f2,
+            nominal_y_m: row[nominal],
+            deviation_m: d,
+            lateral_m: d.map(|d| row[nominal] + d),
+            deviation_interval_m: d.zip(half).map(|(d, h)| [d - h, d + h]),
         })
         .collect())
 }
@@ -401,6 +450,17 @@ fn tables(d: &Diagnosis) -> (Table, Table) {
     .push(
         "faulty_f2",
         Column::I64(a.iter().map(|e| e.faulty_f2 as i64).collect()),
+    )
+    .push("nominal_y_m", acol(&|e| e.nominal_y_m))
+    .push("deviation_m", acol(&|e| e.deviation_m.unwrap_or(f64::NAN)))
+    .push("lateral_m", acol(&|e| e.lateral_m.unwrap_or(f64::NAN)))
+    .push(
+        "deviation_lo_m",
+        acol(&|e| e.deviation_interval_m.map_or(f64::NAN, |i| i[0])),
+    )
+    .push(
+        "deviation_hi_m",
+        acol(&|e| e.deviation_interval_m.map_or(f64::NAN, |i| i[1])),
     );
     (sections, arms)
 }
@@ -489,8 +549,18 @@ pub fn run(args: InferArgs, out: &mut Out) -> Result<bool, CliError> {
         let support = a
             .support_m
             .map_or(String::new(), |s| format!(", support at {s:.1} m"));
+        let lateral = match (a.lateral_m, a.deviation_m, a.deviation_interval_m) {
+            (Some(y), Some(d), Some([lo, hi])) => format!(
+                ", y {:.1} mm, deviation {:.1} mm [{:.1}, {:.1}]",
+                1e3 * y,
+                1e3 * d,
+                1e3 * lo,
+                1e3 * hi
+            ),
+            _ => String::new(),
+        };
         out.line(format_args!(
-            "  arm at {:.1} m ({}{support}): p_faulty {:.3} — {flag}",
+            "  arm at {:.1} m ({}{support}){lateral}: p_faulty {:.3} — {flag}",
             a.x_m,
             match a.kind {
                 Extremum::Peak => "peak",

@@ -10,6 +10,7 @@
 //! - `cache/`: the figures' extra simulations (Figs. 8 and 18);
 //! - `figures/*.svg|png`, `results.json`, `report.md`.
 
+pub(crate) mod arms;
 mod figures;
 mod plot;
 pub mod profile;
@@ -113,6 +114,10 @@ pub struct SpeedOutcome {
     pub st_ct: RegressionOutcome,
     /// `M_SA`.
     pub sa: ClassifierOutcome,
+    /// `M_SA` from the paper's eight Table 4 features alone (no deviation columns).
+    pub sa_paper8: ClassifierOutcome,
+    /// `M_y`: every arm's lateral deviation with its interval.
+    pub arm_lateral: arms::ArmOutcome,
 }
 
 /// Wall-clock seconds of each stage (reused work costs nothing).
@@ -498,24 +503,55 @@ fn models(
         })?;
         regression.push(o);
     }
-    let sa = cached(&models, "sa", &key, progress, |model_path| {
+    let mut sa = Vec::new();
+    for (name, ignore) in [
+        ("sa", &["run", "x_m"][..]),
+        (
+            "sa_paper8",
+            &[
+                "run",
+                "x_m",
+                "nominal_y_m",
+                "leading_rt_dev_m",
+                "trailing_rt_dev_m",
+            ],
+        ),
+    ] {
+        sa.push(cached(&models, name, &key, progress, |model_path| {
+            progress.stage(&format!(
+                "models: {name} at {key} km/h (Scenario 2, {} folds)",
+                profile.folds
+            ));
+            let data = table(&sc2, "table4.csv", "faulty", Task::Classification, ignore)?;
+            let (cv, model) =
+                panhead_ml::train(&data, &params(profile.models.classification), &|_| {})?;
+            model.save(model_path)?;
+            classifier(&model, cv, &sc3, profile, resamples)
+        })?);
+    }
+    let arm_lateral = cached(&models, "my", &key, progress, |model_path| {
         progress.stage(&format!(
-            "models: sa at {key} km/h (Scenario 2, {} folds)",
+            "models: my at {key} km/h (arms of Scenarios 1 and 2, {} folds)",
             profile.folds
         ));
-        let ignore = ["run", "x_m"];
-        let data = table(&sc2, "table4.csv", "faulty", Task::Classification, &ignore)?;
-        let (cv, model) =
-            panhead_ml::train(&data, &params(profile.models.classification), &|_| {})?;
-        model.save(model_path)?;
-        classifier(&model, cv, &sc3, profile, resamples)
+        arms::train(
+            &[&sc1, &sc2],
+            &sc3,
+            profile.setup.line.catenary.geometry.span_length,
+            &params(profile.models.arm_lateral),
+            resamples,
+            model_path,
+        )
     })?;
     let mut regression = regression.into_iter();
+    let mut sa = sa.into_iter();
     Ok(SpeedOutcome {
         speed_kmh: speed,
         st_amp: regression.next().expect("st_amp"),
         st_ct: regression.next().expect("st_ct"),
-        sa,
+        sa: sa.next().expect("sa"),
+        sa_paper8: sa.next().expect("sa_paper8"),
+        arm_lateral,
     })
 }
 

@@ -24,8 +24,16 @@ pub struct Runs {
 pub struct Budget {
     /// `M_St_amp` and `M_St_ct`.
     pub regression: usize,
-    /// `M_SA`.
+    /// `M_SA` (and `sa_paper8`).
     pub classification: usize,
+    /// `M_y`, whose table holds every arm (about 12 rows a run): smoke 6, quick 20,
+    /// paper 40. Profiles written before it read 20.
+    #[serde(default = "default_arm_budget")]
+    pub arm_lateral: usize,
+}
+
+fn default_arm_budget() -> usize {
+    20
 }
 
 /// What `panhead reproduce` makes. A file (`--config`) may leave out any key: it takes
@@ -78,6 +86,7 @@ impl Profile {
             models: Budget {
                 regression: 6,
                 classification: 6,
+                arm_lateral: 6,
             },
             importance_repeats: 2,
             sweep_speeds_kmh: vec![100.0, 200.0, 300.0],
@@ -99,6 +108,7 @@ impl Profile {
             models: Budget {
                 regression: 20,
                 classification: 20,
+                arm_lateral: 20,
             },
             importance_repeats: 5,
             sweep_speeds_kmh: vec![40.0, 70.0, 100.0, 150.0, 200.0, 250.0, 300.0],
@@ -119,6 +129,7 @@ impl Profile {
             models: Budget {
                 regression: 150,
                 classification: 100,
+                arm_lateral: 40,
             },
             fig17_runs: 100,
             ..Self::quick()
@@ -209,6 +220,7 @@ impl Profile {
         for (field, n) in [
             ("models.regression", self.models.regression),
             ("models.classification", self.models.classification),
+            ("models.arm_lateral", self.models.arm_lateral),
         ] {
             if !(1..=10_000).contains(&n) {
                 return bad(field, n.to_string(), "1 to 10000");

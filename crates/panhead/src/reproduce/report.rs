@@ -6,7 +6,8 @@ use std::path::Path;
 use panhead_datasets::Manifest;
 use serde_json::{json, Map, Value};
 
-use super::{speed_key, Profile, SpeedOutcome, Timings};
+use super::arms::ArmOutcome;
+use super::{speed_key, ClassifierOutcome, Profile, SpeedOutcome, Timings};
 use crate::error::CliError;
 use crate::output::Out;
 
@@ -62,10 +63,58 @@ fn confusion_json(t: f64, c: &panhead_ml::Confusion) -> Value {
     json!({"threshold": num(t), "tp": c.tp, "fp": c.fp, "fn": c.fn_, "tn": c.tn})
 }
 
-/// `results.json`: `{profile, st_amp, st_ct, sa, timings_s}`, speeds as string keys.
+/// A classifier's entry of `results.json` at one speed.
+fn classifier_json(o: &ClassifierOutcome) -> Value {
+    let cv = o.cv.classification.as_ref().expect("classification");
+    let sc3 = o.sc3.as_ref().and_then(|s| s.classification.as_ref());
+    // Sc3's share of faulty rows, from any of its confusions (they count every row).
+    let c = &o.f1.1;
+    let baseline = (c.tp + c.fn_) as f64 / (c.tp + c.fn_ + c.fp + c.tn) as f64;
+    json!({
+        "cv_aucpr": num(cv.aucpr),
+        "cv_aucpr_ci95": [num(cv.aucpr_ci95[0]), num(cv.aucpr_ci95[1])],
+        "sc3_aucpr": sc3.map_or(Value::Null, |c| num(c.aucpr)),
+        "sc3_aucpr_ci95": sc3.map_or(json!([null, null]), |c| json!([num(c.aucpr_ci95[0]), num(c.aucpr_ci95[1])])),
+        "baseline": num(baseline),
+        "f1": confusion_json(o.f1.0, &o.f1.1),
+        "f2": confusion_json(o.f2.0, &o.f2.1),
+    })
+}
+
+/// `M_y`'s entry of `results.json` at one speed (m). The nominal position is known, so
+/// the position's error is the deviation's.
+fn arm_json(o: &ArmOutcome) -> Value {
+    let cv = o.cv.regression.as_ref().expect("regression");
+    let pair = |v: Option<(f64, [f64; 2])>| match v {
+        Some((r, ci)) => (num(r), json!([num(ci[0]), num(ci[1])])),
+        None => (Value::Null, json!([null, null])),
+    };
+    let cv_ci = json!([num(cv.rmse_ci95[0]), num(cv.rmse_ci95[1])]);
+    let (sc3, sc3_ci) = pair(o.sc3);
+    let (physics, physics_ci) = pair(o.physics);
+    json!({
+        "cv_position_rmse_m": num(cv.rmse),
+        "cv_position_rmse_m_ci95": cv_ci,
+        "cv_deviation_rmse_m": num(cv.rmse),
+        "cv_deviation_rmse_m_ci95": cv_ci,
+        "sc3_deviation_rmse_m": sc3,
+        "sc3_deviation_rmse_m_ci95": sc3_ci,
+        "physics_deviation_rmse_m": physics,
+        "physics_deviation_rmse_m_ci95": physics_ci,
+        "interval_half_width_m": num(o.interval_half_width_m),
+        "interval_coverage": o.interval_coverage.map_or(Value::Null, num),
+        "sc3_arms": o.sc3_rows,
+        "cv_arms": o.cv.rows,
+        "leader": o.cv.leader,
+    })
+}
+
+/// `results.json`: `{profile, st_amp, st_ct, sa, sa_paper8, arm_lateral, timings_s}`,
+/// speeds as string keys.
 pub fn results_json(profile: &Profile, outcomes: &[SpeedOutcome], t: &Timings) -> Value {
     let mm = 1000.0;
     let (mut amp, mut ct, mut sa) = (Map::new(), Map::new(), Map::new());
+    let (mut paper8, mut lateral) = (Map::new(), Map::new());
     for o in outcomes {
         let key = speed_key(o.speed_kmh);
         for (map, r) in [(&mut amp, &o.st_amp), (&mut ct, &o.st_ct)] {
@@ -81,29 +130,17 @@ pub fn results_json(profile: &Profile, outcomes: &[SpeedOutcome], t: &Timings) -
                 }),
             );
         }
-        let cv = o.sa.cv.classification.as_ref().expect("classification");
-        let sc3 = o.sa.sc3.as_ref().and_then(|s| s.classification.as_ref());
-        // Sc3's share of faulty rows, from any of its confusions (they count every row).
-        let c = &o.sa.f1.1;
-        let baseline = (c.tp + c.fn_) as f64 / (c.tp + c.fn_ + c.fp + c.tn) as f64;
-        sa.insert(
-            key,
-            json!({
-                "cv_aucpr": num(cv.aucpr),
-                "cv_aucpr_ci95": [num(cv.aucpr_ci95[0]), num(cv.aucpr_ci95[1])],
-                "sc3_aucpr": sc3.map_or(Value::Null, |c| num(c.aucpr)),
-                "sc3_aucpr_ci95": sc3.map_or(json!([null, null]), |c| json!([num(c.aucpr_ci95[0]), num(c.aucpr_ci95[1])])),
-                "baseline": num(baseline),
-                "f1": confusion_json(o.sa.f1.0, &o.sa.f1.1),
-                "f2": confusion_json(o.sa.f2.0, &o.sa.f2.1),
-            }),
-        );
+        sa.insert(key.clone(), classifier_json(&o.sa));
+        paper8.insert(key.clone(), classifier_json(&o.sa_paper8));
+        lateral.insert(key, arm_json(&o.arm_lateral));
     }
     json!({
         "profile": profile.name,
         "st_amp": amp,
         "st_ct": ct,
         "sa": sa,
+        "sa_paper8": paper8,
+        "arm_lateral": lateral,
         "timings_s": {
             "datasets": t.datasets,
             "models": t.models,
@@ -293,9 +330,14 @@ pub fn markdown(
             .iter()
             .map(|o| o.sa.cv.classification.as_ref().expect("c").aucpr),
     );
+    let auc8 = mean(
+        outcomes
+            .iter()
+            .map(|o| o.sa_paper8.cv.classification.as_ref().expect("c").aucpr),
+    );
     push(
         &mut s,
-        format!("\nMean Scenario 2 CV AUC-PR: {auc:.3} (paper 0.952, aim ≥ 0.97).\n"),
+        format!("\nMean Scenario 2 CV AUC-PR: {auc:.3} (paper 0.952, aim ≥ 0.97); from the paper's eight features alone (`sa_paper8`, no deviation columns): {auc8:.3}.\n"),
     );
     push(&mut s, "### Diagnosis on Scenario 3 (Fig. 22)\n".into());
     push(&mut s, "| speed (km/h) | threshold | TN | FP | FN | TP | faulty found | healthy kept | paper found (F2) |".into());
@@ -327,23 +369,26 @@ pub fn markdown(
         &mut s,
         "\n## Datasets and steady-arm detection (§5.1.3)\n".into(),
     );
-    push(&mut s, "| speed (km/h) | scenario | simulations | arms | missed | faulty arms | faulty found | false detections | observations |".into());
-    push(&mut s, "|---|---|---|---|---|---|---|---|---|".into());
+    push(&mut s, "Arms are detected one per span (`detection_one_per_span`): *placed* counts the detected arms put on the comb of the spans where `Rt_stag` showed no extremum.\n".into());
+    push(&mut s, "| speed (km/h) | scenario | simulations | arms | missed | placed | faulty arms | faulty found | false detections (per run) | observations |".into());
+    push(&mut s, "|---|---|---|---|---|---|---|---|---|---|".into());
     for (o, m3) in outcomes.iter().zip(manifests) {
         for (sc, m) in ["sc1", "sc2", "sc3"].iter().zip(m3) {
             let d = m.statistics.unwrap_or_default();
             push(
                 &mut s,
                 format!(
-                    "| {} | {sc} | {} | {} | {} ({:.1} %) | {} | {} | {} | {} |",
+                    "| {} | {sc} | {} | {} | {} ({:.1} %) | {} | {} | {} | {} ({:.2}) | {} |",
                     speed_key(o.speed_kmh),
                     d.simulations,
                     d.arms,
                     d.arms_missed,
                     100.0 * d.arms_missed as f64 / d.arms.max(1) as f64,
+                    d.arms_placed,
                     d.faulty_arms,
                     d.faulty_found,
                     d.false_detections,
+                    d.false_detections as f64 / d.simulations.max(1) as f64,
                     d.observations
                 ),
             );
@@ -351,6 +396,39 @@ pub fn markdown(
     }
     push(&mut s, "\nThe paper: about 7 % of arms missed, about 99 % of faulty arms found, no false detections.\n".into());
 
+    push(
+        &mut s,
+        "## Each steady arm's lateral deviation (`M_y`)\n".into(),
+    );
+    push(&mut s, format!("Trained on the detected arms of Scenarios 1 and 2 (Table 4's row of the arm and its neighbours' deviation columns; folds in blocks of consecutive runs), scored on Scenario 3's arms. The interval is split-conformal at {:.0} %: the out-of-fold errors' quantile. Physics: the mean of Table 4's `leading_rt_dev_m` and `trailing_rt_dev_m`, no model (target ≤ 12 mm); `M_y` target ≤ 8 mm, goal 5 mm.\n", 100.0 * super::arms::COVERAGE));
+    push(&mut s, "| speed (km/h) | CV RMSE (mm) [CI95] | Sc3 RMSE (mm) [CI95] | physics on Sc3 (mm) [CI95] | interval ± (mm) | Sc3 coverage | arms CV / Sc3 | leader |".into());
+    push(&mut s, "|---|---|---|---|---|---|---|---|".into());
+    let mm = |v: Option<(f64, [f64; 2])>| {
+        v.map_or("—".into(), |(r, ci)| {
+            format!("{:.1} [{:.1}, {:.1}]", 1e3 * r, 1e3 * ci[0], 1e3 * ci[1])
+        })
+    };
+    for o in outcomes {
+        let a = &o.arm_lateral;
+        let cv = a.cv.regression.as_ref().expect("regression");
+        push(
+            &mut s,
+            format!(
+                "| {} | {} | {} | {} | {:.1} | {} | {} / {} | {} |",
+                speed_key(o.speed_kmh),
+                mm(Some((cv.rmse, cv.rmse_ci95))),
+                mm(a.sc3),
+                mm(a.physics),
+                1e3 * a.interval_half_width_m,
+                a.interval_coverage
+                    .map_or("—".into(), |c| percent(100.0 * c)),
+                a.cv.rows,
+                a.sc3_rows,
+                a.cv.leader
+            ),
+        );
+    }
+    push(&mut s, String::new());
     push(&mut s, "## Which features matter\n".into());
     push(&mut s, "Permutation importance on Scenario 3 (the paper leaves this open): the five features whose shuffling hurts each model most, at each speed.\n".into());
     for (k, name) in super::MODELS.iter().enumerate() {

@@ -1,0 +1,233 @@
+//! `M_y`: the lateral deviation of every detected steady arm from its nominal position,
+//! learnt from Table 4's row of the arm and of its two neighbours, with a split-conformal
+//! interval (issue #28, item 4). Trained on the arms of Scenarios 1 and 2, scored on
+//! Scenario 3's.
+//!
+//! The target is not in `table4.csv` (a column there would leak into `M_SA`): it is each
+//! arm's `deviation_m` in the run records. The nominal position is known, so the error of
+//! the lateral position equals the error of the deviation.
+
+use std::path::Path;
+
+use panhead_datasets::{records, table4_feature_names};
+use panhead_ml::{
+    rmse, rmse_ci95, AutoMlParams, CvReport, Dataset, Features, FoldAssignment, Task,
+};
+use serde::{Deserialize, Serialize};
+
+use crate::error::CliError;
+
+/// The coverage the interval is calibrated for.
+pub const COVERAGE: f64 = 0.9;
+
+/// Columns of Table 4's rows that the neighbours contribute: the two strips' deviations.
+const NEIGHBOUR_COLUMNS: [&str; 2] = ["leading_rt_dev_m", "trailing_rt_dev_m"];
+
+/// What was measured of `M_y` at one speed.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ArmOutcome {
+    /// The search on the arms of Scenarios 1 and 2 (folds in blocks of consecutive runs).
+    pub cv: CvReport,
+    /// Half-width (m) of the interval: the conformal quantile of the out-of-fold errors.
+    pub interval_half_width_m: f64,
+    /// Scenario 3's arms; the scores below are `None` without any.
+    pub sc3_rows: usize,
+    /// RMSE (m) of the deviation on Scenario 3 and its CI95.
+    pub sc3: Option<(f64, [f64; 2])>,
+    /// RMSE (m) on Scenario 3 of the physics columns alone (the mean of Table 4's
+    /// `leading_rt_dev_m` and `trailing_rt_dev_m`) and its CI95.
+    pub physics: Option<(f64, [f64; 2])>,
+    /// Share of Scenario 3's arms whose true deviation lies inside the interval.
+    pub interval_coverage: Option<f64>,
+}
+
+/// `M_y`'s feature names: Table 4's columns, the run's speed, and each neighbour's
+/// deviation columns with a flag for whether it was detected.
+pub fn feature_names() -> Vec<String> {
+    let mut names = table4_feature_names();
+    names.push("speed_kmh".into());
+    for side in ["prev", "next"] {
+        names.extend(NEIGHBOUR_COLUMNS.iter().map(|c| format!("{side}_{c}")));
+        names.push(format!("{side}_found"));
+    }
+    names
+}
+
+/// The arms of a set of runs as `M_y`'s rows: features, true deviation (m) and the
+/// physics estimate (m), runs in index order and arms along the line.
+struct ArmRows {
+    values: Vec<f64>,
+    deviation: Vec<f64>,
+    physics: Vec<f64>,
+}
+
+fn arm_rows(dirs: &[&Path], span: f64) -> Result<ArmRows, CliError> {
+    let mut rows = ArmRows {
+        values: Vec::new(),
+        deviation: Vec::new(),
+        physics: Vec::new(),
+    };
+    let width = table4_feature_names().len();
+    for dir in dirs {
+        for r in records(dir)?.values() {
+            let mut arms = Vec::with_capacity(r.table4.len());
+            for t in &r.table4 {
+                let truth = r.arms.get(t.arm).ok_or_else(|| {
+                    CliError::Usage(format!(
+                        "run {}: a Table 4 row names arm {} of {}",
+                        r.conditions.index,
+                        t.arm,
+                        r.arms.len()
+                    ))
+                })?;
+                if t.features.len() != width {
+                    return Err(CliError::Usage(format!(
+                        "run {}: a Table 4 row of {} features, {width} expected (a dataset \
+                         made before the deviation columns)",
+                        r.conditions.index,
+                        t.features.len()
+                    )));
+                }
+                arms.push((truth.x_m, t.features.as_slice()));
+                rows.deviation.push(truth.deviation_m);
+            }
+            let (values, physics) = features(&arms, r.conditions.speed_kmh, span);
+            rows.values.extend(values);
+            rows.physics.extend(physics);
+        }
+    }
+    Ok(rows)
+}
+
+/// `M_y`'s rows ([`feature_names`]) of one run's or section's arms, given by position
+/// (m) with their Table 4 rows ([`table4_feature_names`]), at `speed_kmh`, on a line of
+/// `span` (m): a neighbour is the arm before or after within 1.5 spans. Also returns
+/// each arm's physics estimate (m), the mean of the two strips' deviation columns.
+pub(crate) fn features(arms: &[(f64, &[f64])], speed_kmh: f64, span: f64) -> (Vec<f64>, Vec<f64>) {
+    let names = table4_feature_names();
+    let column = |name: &str| {
+        names
+            .iter()
+            .position(|n| n == name)
+            .expect("a Table 4 column")
+    };
+    let columns: Vec<usize> = NEIGHBOUR_COLUMNS.iter().map(|c| column(c)).collect();
+    let mut values = Vec::with_capacity(arms.len() * (names.len() + 7));
+    let mut physics = Vec::with_capacity(arms.len());
+    for (i, &(x, row)) in arms.iter().enumerate() {
+        values.extend(row);
+        values.push(speed_kmh);
+        let near = |j: Option<usize>| {
+            j.and_then(|j| arms.get(j))
+                .filter(|(xj, _)| (xj - x).abs() <= 1.5 * span)
+        };
+        for side in [i.checked_sub(1), Some(i + 1)] {
+            match near(side) {
+                Some((_, n)) => {
+                    values.extend(columns.iter().map(|&c| n[c]));
+                    values.push(1.0);
+                }
+                None => values.extend([0.0, 0.0, 0.0]),
+            }
+        }
+        physics.push((row[columns[0]] + row[columns[1]]) / 2.0);
+    }
+    (values, physics)
+}
+
+/// The conformal quantile of `errors` for `coverage`: the ⌈(n+1)·coverage⌉-th smallest
+/// absolute error (the largest when that rank exceeds `n`).
+pub fn conformal_quantile(errors: &[f64], coverage: f64) -> f64 {
+    let mut e: Vec<f64> = errors.iter().map(|v| v.abs()).collect();
+    e.sort_by(f64::total_cmp);
+    let n = e.len();
+    if n == 0 {
+        return f64::INFINITY;
+    }
+    let rank = ((n as f64 + 1.0) * coverage).ceil() as usize;
+    e[rank.clamp(1, n) - 1]
+}
+
+/// Trains `M_y` on the arms of `train` (Scenario 1 and 2 folders), saves it to
+/// `model_path` and scores it on the arms of `held` (Scenario 3).
+pub fn train(
+    train: &[&Path],
+    held: &Path,
+    span: f64,
+    params: &AutoMlParams,
+    resamples: usize,
+    model_path: &Path,
+) -> Result<ArmOutcome, CliError> {
+    let names = feature_names();
+    let rows = arm_rows(train, span)?;
+    let data = Dataset::new(
+        Features::new(names.clone(), rows.values)?,
+        rows.deviation,
+        "deviation_m",
+        Task::Regression,
+    )?;
+    let mut params = params.clone();
+    // The arms of a run share its draws: keep a run's arms in one fold.
+    params.fold_assignment = Some(FoldAssignment::Contiguous);
+    let (cv, model) = panhead_ml::train(&data, &params, &|_| {})?;
+    model.save(model_path)?;
+    let oof_errors: Vec<f64> = data
+        .y
+        .iter()
+        .zip(&cv.leader_oof)
+        .map(|(y, p)| y - p)
+        .collect();
+    let q = conformal_quantile(&oof_errors, COVERAGE);
+    let held = arm_rows(&[held], span)?;
+    let n = held.deviation.len();
+    let (sc3, physics) = if n == 0 {
+        (Vec::new(), Vec::new())
+    } else {
+        let x = Features::new(names, held.values)?;
+        (model.predict(&x)?, held.physics)
+    };
+    let covered = held
+        .deviation
+        .iter()
+        .zip(&sc3)
+        .filter(|(y, p)| (*y - *p).abs() <= q)
+        .count();
+    let metric = |p: &[f64]| {
+        (n > 0).then(|| {
+            (
+                rmse(&held.deviation, p),
+                rmse_ci95(&held.deviation, p, resamples, params.seed),
+            )
+        })
+    };
+    Ok(ArmOutcome {
+        cv,
+        interval_half_width_m: q,
+        sc3_rows: n,
+        sc3: metric(&sc3),
+        physics: metric(&physics),
+        interval_coverage: (n > 0).then(|| covered as f64 / n as f64),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_conformal_quantile_is_the_rank_of_split_conformal_prediction() {
+        // n = 9, coverage 0.9: rank ⌈10·0.9⌉ = 9, the largest; n = 19: rank 18.
+        let e: Vec<f64> = (1..=9).map(|v| -(v as f64)).collect();
+        assert_eq!(conformal_quantile(&e, 0.9), 9.0);
+        let e: Vec<f64> = (1..=19).map(f64::from).collect();
+        assert_eq!(conformal_quantile(&e, 0.9), 18.0);
+        assert_eq!(conformal_quantile(&[], 0.9), f64::INFINITY);
+    }
+
+    #[test]
+    fn the_names_follow_table_4() {
+        let names = feature_names();
+        assert_eq!(names.len(), table4_feature_names().len() + 7);
+        assert_eq!(names.last().unwrap(), "next_found");
+    }
+}
