@@ -170,6 +170,27 @@ fn a_variable_speed_recording_is_diagnosed() {
             std::fs::rename(f.path(), dir.join(f.file_name())).unwrap();
         }
     }
+    // Today's `M_SA` reads `M_y`'s deviation: without `M_y` it is a clear error.
+    let o = panhead(&[
+        "infer",
+        "--models",
+        s(&study),
+        "--recording",
+        s(&run.join("signals.csv")),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("my_deviation_m"), "{err}");
+    // An `M_SA` of before (the paper's eight features read no deviation) diagnoses.
+    for speed in ["200", "300"] {
+        for ext in ["model", "outcome"] {
+            std::fs::copy(
+                models.join(format!("sa_paper8_{speed}.{ext}.json")),
+                models.join(format!("sa_{speed}.{ext}.json")),
+            )
+            .unwrap();
+        }
+    }
     let o = infer("signals.csv", &["--json"]);
     let old: Value = serde_json::from_slice(&o.stdout).unwrap();
     let a = &old["arms"][0];
@@ -177,7 +198,7 @@ fn a_variable_speed_recording_is_diagnosed() {
         a["deviation_m"].is_null() && a["deviation_interval_m"].is_null(),
         "{a}"
     );
-    assert_eq!(a["p_faulty"], d["arms"][0]["p_faulty"]);
+    assert!((0.0..=1.0).contains(&a["p_faulty"].as_f64().unwrap()));
     // A models folder whose st_amp file holds the st_ct model is refused, naming it.
     let (amp, ct) = (
         models.join("st_amp_300.model.json"),

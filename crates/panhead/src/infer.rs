@@ -352,7 +352,6 @@ fn arms(
     if rows.is_empty() {
         return Ok(Vec::new());
     }
-    let p = m.sa.predict(&features_for(&m.sa, names, &rows, path)?)?;
     let nominal = names
         .iter()
         .position(|n| n == "nominal_y_m")
@@ -373,6 +372,20 @@ fn arms(
             d.into_iter().map(Some).collect()
         }
         None => vec![None; rows.len()],
+    };
+    // `M_SA` reads `M_y`'s deviation as its last column, when it was trained so.
+    let p = match deviation.iter().copied().collect::<Option<Vec<f64>>>() {
+        Some(d) => {
+            let mut with_names = names.to_vec();
+            with_names.push(arms::DEVIATION_FEATURE.into());
+            let with_rows: Vec<Vec<f64>> = rows
+                .iter()
+                .zip(&d)
+                .map(|(r, d)| r.iter().copied().chain([*d]).collect())
+                .collect();
+            m.sa.predict(&features_for(&m.sa, &with_names, &with_rows, path)?)?
+        }
+        None => m.sa.predict(&features_for(&m.sa, names, &rows, path)?)?,
     };
     let half = m.my.as_ref().map(|(_, h)| *h);
     Ok(section

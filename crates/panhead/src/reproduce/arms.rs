@@ -39,7 +39,17 @@ pub struct ArmOutcome {
     pub physics: Option<(f64, [f64; 2])>,
     /// Share of Scenario 3's arms whose true deviation lies inside the interval.
     pub interval_coverage: Option<f64>,
+    /// Rows of each training folder, in order (their out-of-fold predictions follow one
+    /// another in `cv.leader_oof`).
+    pub folder_rows: Vec<usize>,
+    /// The saved model's deviation (m) at each of Scenario 3's arms, in `table4.csv`'s
+    /// order.
+    pub sc3_predictions: Vec<f64>,
 }
+
+/// The column `M_SA` reads `M_y`'s deviation from (m): out of fold on Scenario 2, the
+/// saved model's on Scenario 3 and on recordings.
+pub const DEVIATION_FEATURE: &str = "my_deviation_m";
 
 /// `M_y`'s feature names: Table 4's columns, the run's speed, and each neighbour's
 /// deviation columns with a flag for whether it was detected.
@@ -59,6 +69,8 @@ struct ArmRows {
     values: Vec<f64>,
     deviation: Vec<f64>,
     physics: Vec<f64>,
+    /// Rows of each folder.
+    folder_rows: Vec<usize>,
 }
 
 fn arm_rows(dirs: &[&Path], span: f64) -> Result<ArmRows, CliError> {
@@ -66,9 +78,11 @@ fn arm_rows(dirs: &[&Path], span: f64) -> Result<ArmRows, CliError> {
         values: Vec::new(),
         deviation: Vec::new(),
         physics: Vec::new(),
+        folder_rows: Vec::new(),
     };
     let width = table4_feature_names().len();
     for dir in dirs {
+        let before = rows.deviation.len();
         for r in records(dir)?.values() {
             let mut arms = Vec::with_capacity(r.table4.len());
             for t in &r.table4 {
@@ -95,6 +109,7 @@ fn arm_rows(dirs: &[&Path], span: f64) -> Result<ArmRows, CliError> {
             rows.values.extend(values);
             rows.physics.extend(physics);
         }
+        rows.folder_rows.push(rows.deviation.len() - before);
     }
     Ok(rows)
 }
@@ -160,6 +175,7 @@ pub fn train(
 ) -> Result<ArmOutcome, CliError> {
     let names = feature_names();
     let rows = arm_rows(train, span)?;
+    let folder_rows = rows.folder_rows;
     let data = Dataset::new(
         Features::new(names.clone(), rows.values)?,
         rows.deviation,
@@ -207,6 +223,8 @@ pub fn train(
         sc3: metric(&sc3),
         physics: metric(&physics),
         interval_coverage: (n > 0).then(|| covered as f64 / n as f64),
+        folder_rows,
+        sc3_predictions: sc3,
     })
 }
 

@@ -25,8 +25,8 @@ use std::time::Instant;
 use clap::Args;
 use panhead_datasets::{generate, DatasetSpec, GenerateOptions, Manifest, Scenario};
 use panhead_ml::{
-    permutation_importance, score, AutoMlParams, Confusion, CvReport, Dataset, Importance,
-    ScoreReport, Task, TrainedModel,
+    permutation_importance, score, AutoMlParams, Confusion, CvReport, Dataset, Features,
+    Importance, ScoreReport, Task, TrainedModel,
 };
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 
@@ -503,32 +503,6 @@ fn models(
         })?;
         regression.push(o);
     }
-    let mut sa = Vec::new();
-    for (name, ignore) in [
-        ("sa", &["run", "x_m"][..]),
-        (
-            "sa_paper8",
-            &[
-                "run",
-                "x_m",
-                "nominal_y_m",
-                "leading_rt_dev_m",
-                "trailing_rt_dev_m",
-            ],
-        ),
-    ] {
-        sa.push(cached(&models, name, &key, progress, |model_path| {
-            progress.stage(&format!(
-                "models: {name} at {key} km/h (Scenario 2, {} folds)",
-                profile.folds
-            ));
-            let data = table(&sc2, "table4.csv", "faulty", Task::Classification, ignore)?;
-            let (cv, model) =
-                panhead_ml::train(&data, &params(profile.models.classification), &|_| {})?;
-            model.save(model_path)?;
-            classifier(&model, cv, &sc3, profile, resamples)
-        })?);
-    }
     let arm_lateral = cached(&models, "my", &key, progress, |model_path| {
         progress.stage(&format!(
             "models: my at {key} km/h (arms of Scenarios 1 and 2, {} folds)",
@@ -543,6 +517,44 @@ fn models(
             model_path,
         )
     })?;
+    // `M_SA` reads `M_y`'s deviation: out of fold on Scenario 2 (the rows after
+    // Scenario 1's), the saved model's on Scenario 3.
+    let n1 = arm_lateral.folder_rows.first().copied().unwrap_or(0);
+    let sc2_my = arm_lateral.cv.leader_oof.get(n1..).unwrap_or(&[]);
+    let mut sa = Vec::new();
+    for (name, ignore, my) in [
+        (
+            "sa",
+            &["run", "x_m"][..],
+            Some((sc2_my, arm_lateral.sc3_predictions.as_slice())),
+        ),
+        (
+            "sa_paper8",
+            &[
+                "run",
+                "x_m",
+                "nominal_y_m",
+                "leading_rt_dev_m",
+                "trailing_rt_dev_m",
+            ],
+            None,
+        ),
+    ] {
+        sa.push(cached(&models, name, &key, progress, |model_path| {
+            progress.stage(&format!(
+                "models: {name} at {key} km/h (Scenario 2, {} folds)",
+                profile.folds
+            ));
+            let mut data = table(&sc2, "table4.csv", "faulty", Task::Classification, ignore)?;
+            if let Some((train, _)) = my {
+                data.x = with_column(&data.x, arms::DEVIATION_FEATURE, train, &sc2)?;
+            }
+            let (cv, model) =
+                panhead_ml::train(&data, &params(profile.models.classification), &|_| {})?;
+            model.save(model_path)?;
+            classifier(&model, cv, &sc3, profile, resamples, my.map(|m| m.1))
+        })?);
+    }
     let mut regression = regression.into_iter();
     let mut sa = sa.into_iter();
     Ok(SpeedOutcome {
@@ -555,6 +567,27 @@ fn models(
     })
 }
 
+/// `x` with the column `name` appended: one value per row of dataset folder `dir`'s
+/// Table 4 (the same runs in the same order), or an error naming the folder.
+fn with_column(x: &Features, name: &str, values: &[f64], dir: &Path) -> Result<Features, CliError> {
+    if values.len() != x.rows() {
+        return Err(CliError::Usage(format!(
+            "{}: {} Table 4 rows but {} of `M_y` ({name}); delete the folder's models to retrain",
+            dir.display(),
+            x.rows(),
+            values.len()
+        )));
+    }
+    let mut names = x.names.clone();
+    names.push(name.into());
+    let mut v = Vec::with_capacity(x.values.len() + values.len());
+    for (i, extra) in values.iter().enumerate() {
+        v.extend_from_slice(x.row(i));
+        v.push(*extra);
+    }
+    Ok(Features::new(names, v)?)
+}
+
 /// Scores the classifier on Scenario 3 at the CV thresholds.
 fn classifier(
     model: &TrainedModel,
@@ -562,17 +595,28 @@ fn classifier(
     sc3: &Path,
     profile: &Profile,
     resamples: usize,
+    my: Option<&[f64]>,
 ) -> Result<ClassifierOutcome, CliError> {
     let c = cv.classification.as_ref().expect("a classification report");
     let (t1, t2) = (c.f1.threshold, c.f2.threshold);
     // Scenario 3's rows as they are, whatever classes they hold.
     let path = sc3.join("table4.csv");
-    let (x, labels) = panhead_ml::Features::from_csv_labelled(
+    let table_features: Vec<String> = model
+        .features
+        .iter()
+        .filter(|f| f.as_str() != arms::DEVIATION_FEATURE)
+        .cloned()
+        .collect();
+    let (mut x, labels) = panhead_ml::Features::from_csv_labelled(
         &path,
-        &model.features,
+        &table_features,
         "faulty",
         Task::Classification,
     )?;
+    // Appended last, as in training: the model's own column order.
+    if let Some(my) = my {
+        x = with_column(&x, arms::DEVIATION_FEATURE, my, sc3)?;
+    }
     let p = model.predict(&x)?;
     let f1 = (t1, panhead_ml::BinaryCurve::confusion(&labels, &p, t1));
     let f2 = (t2, panhead_ml::BinaryCurve::confusion(&labels, &p, t2));
