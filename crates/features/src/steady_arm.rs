@@ -178,6 +178,11 @@ fn comb_arms(
     };
     let tooth = |x: f64| ((x - x0) / span).round() as i64;
     let last = first_position + (n.max(1) - 1) as f64 * spacing;
+    // More teeth than windows: a span below the grid's spacing has nowhere to place arms
+    // (and the loop below stays bounded by the signal).
+    if (last - first_position) / span > n as f64 {
+        return kept;
+    }
     let mut arms = kept.clone();
     for k in tooth(first_position)..=tooth(last) {
         let x = x0 + k as f64 * span;

@@ -186,6 +186,15 @@ fn one_detection_per_span_on_the_comb_of_the_arms() {
     let arms = detect_steady_arms(&few, 0.0, &spans).unwrap();
     assert_eq!(arms.len(), 2);
     assert!(arms.iter().all(|a| !a.placed));
+    // A span finer than the windows places nothing (and does not loop over the teeth).
+    let fine = DetectionConfig {
+        span: Some(1e-9),
+        ..DetectionConfig::default()
+    };
+    assert!(detect_steady_arms(&rt, 0.0, &fine)
+        .unwrap()
+        .iter()
+        .all(|a| !a.placed));
     for bad in [0.0, -55.0, f64::NAN] {
         let config = DetectionConfig {
             span: Some(bad),
