@@ -287,6 +287,23 @@ const CASES: &[Case] = &[
         needle: "deviation_saturation_m",
         no_output: Some("sat"),
     },
+    Case {
+        files: &[("span.toml", "[setup]\ndetection_one_per_span = 3\n")],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/span.toml",
+            "--speed",
+            "200",
+            "--count",
+            "2",
+            "--out",
+            "{d}/span",
+        ],
+        needle: "detection_one_per_span",
+        no_output: Some("span"),
+    },
     // `validate stagger --setup` and `--dispersion-runs`: refused before any run.
     Case {
         files: &[],

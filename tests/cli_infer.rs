@@ -170,16 +170,21 @@ fn a_variable_speed_recording_is_diagnosed() {
             std::fs::rename(f.path(), dir.join(f.file_name())).unwrap();
         }
     }
+    // What `infer` says on stderr when it refuses the models folder (exit 2).
+    let refused = || {
+        let o = panhead(&[
+            "infer",
+            "--models",
+            s(&study),
+            "--recording",
+            s(&run.join("signals.csv")),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        err
+    };
     // Today's `M_SA` reads `M_y`'s deviation: without `M_y` it is a clear error.
-    let o = panhead(&[
-        "infer",
-        "--models",
-        s(&study),
-        "--recording",
-        s(&run.join("signals.csv")),
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = refused();
     assert!(err.contains("my_deviation_m"), "{err}");
     // An `M_SA` of before (the paper's eight features read no deviation) diagnoses.
     for speed in ["200", "300"] {
@@ -205,15 +210,7 @@ fn a_variable_speed_recording_is_diagnosed() {
         models.join("st_ct_300.model.json"),
     );
     std::fs::copy(&ct, &amp).unwrap();
-    let o = panhead(&[
-        "infer",
-        "--models",
-        s(&study),
-        "--recording",
-        s(&run.join("signals.csv")),
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = refused();
     assert!(
         err.contains("st_amp_300.model.json") && err.contains("target \"st_ct\""),
         "{err}"

@@ -12,7 +12,10 @@ Usage:
       Issue #28's setup: Sc2 with disturbed_arms = 3, every variant named alike (seed 7);
       VARIANT is as_is, no_droppers or all_off. Prints the rms and robust (1.4826 MAD)
       per-arm deviation error, the false detections per run, the share of arms missed,
-      the faulty arms detected and the arms placed on the comb of the spans.
+      the faulty arms detected and the arms placed on the comb of the spans, then the
+      error of the found and of the placed arms apart.
+  python3 scripts/analysis/rt_dispersion.py detections DATASET_DIR ...
+      Every run with a false detection or a missed arm, with its St_amp and St_ct.
 
 Extra TOML lines are appended to the scenario file, e.g.
   '[setup.processing.band]' 'fmin = 5.0' 'fmax = 50.0' 'dj = 0.0833333333333'
@@ -62,11 +65,15 @@ def generate(tag, text, speed, count, seed):
     return [json.load(open(p)) for p in sorted(glob.glob(folder + "/runs/*.json"))]
 
 
-def deviation_errors(records):
-    """(estimate − truth) per Table 4 row, the estimate the mean of both strips' columns."""
+def deviation_errors(records, placed=None):
+    """(estimate − truth) per Table 4 row, the estimate the mean of both strips' columns;
+    with `placed` True or False, only the rows of arms placed on the comb, or found."""
+    def is_placed(r, arm):
+        return any(d["matched_arm"] == arm and d.get("placed", False) for d in r["detected"])
     return np.array([
         (row["features"][9] + row["features"][10]) / 2 - r["arms"][row["arm"]]["deviation_m"]
         for r in records for row in r["table4"]
+        if placed is None or is_placed(r, row["arm"]) == placed
     ])
 
 
@@ -101,6 +108,24 @@ def arms(speed, count, variant, extra):
     print(f"{speed} km/h {variant}: {np.sqrt(np.mean(e ** 2)):.1f} mm rms, robust {robust:.1f} mm, "
           f"{false:.2f} false detections per run, {missed:.1f} % of arms missed, "
           f"{sum(faulty)}/{len(faulty)} faulty arms detected, {placed} placed ({len(e)} arms)")
+    for kind, rows in (("found", False), ("placed", True)):
+        k = deviation_errors(records, rows) * 1000
+        if len(k):
+            print(f"  {kind}: {len(k)} arms, {np.sqrt(np.mean(k ** 2)):.1f} mm rms, "
+                  f"worst {np.abs(k).max():.1f} mm")
+
+
+def detections(folders):
+    """Every run of dataset folders with a false detection or a missed arm, and its stagger."""
+    for folder in folders:
+        print(folder)
+        for p in sorted(glob.glob(folder + "/runs/*.json")):
+            r = json.load(open(p))
+            false = sum(d["matched_arm"] is None for d in r["detected"])
+            missed = len(r["arms"]) - len({d["matched_arm"] for d in r["detected"]} - {None})
+            if false or missed:
+                print(f"  run {r['index']}: St_amp {r['st_amp']:.3f} m, St_ct {r['st_ct']:.3f} m, "
+                      f"{false} false, {missed} missed")
 
 
 def main(argv):
@@ -108,6 +133,8 @@ def main(argv):
         fig17(argv[1], "\n".join(argv[2:]) + "\n")
     elif len(argv) >= 4 and argv[0] == "arms":
         arms(argv[1], argv[2], argv[3], "\n".join(argv[4:]) + "\n")
+    elif len(argv) >= 2 and argv[0] == "detections":
+        detections(argv[1:])
     else:
         sys.exit(__doc__)
 

@@ -356,31 +356,30 @@ fn arms(
         .iter()
         .position(|n| n == "nominal_y_m")
         .expect("Table 4 names the nominal position");
-    let deviation: Vec<Option<f64>> = match &m.my {
-        Some((model, _)) => {
-            let by_position: Vec<(f64, &[f64])> = section
-                .arms
-                .iter()
-                .zip(&rows)
-                .map(|(a, r)| (a.position, r.as_slice()))
-                .collect();
-            let (values, _) = arms::features(&by_position, section.mean_speed_kmh, span);
-            let my_names = arms::feature_names();
-            let my_rows: Vec<Vec<f64>> =
-                values.chunks(my_names.len()).map(<[f64]>::to_vec).collect();
-            let d = model.predict(&features_for(model, &my_names, &my_rows, path)?)?;
-            d.into_iter().map(Some).collect()
-        }
-        None => vec![None; rows.len()],
-    };
+    let deviation =
+        m.my.as_ref()
+            .map(|(model, _)| -> Result<Vec<f64>, CliError> {
+                let by_position: Vec<(f64, &[f64])> = section
+                    .arms
+                    .iter()
+                    .zip(&rows)
+                    .map(|(a, r)| (a.position, r.as_slice()))
+                    .collect();
+                let (values, _) = arms::features(&by_position, section.mean_speed_kmh, span);
+                let my_names = arms::feature_names();
+                let my_rows: Vec<Vec<f64>> =
+                    values.chunks(my_names.len()).map(<[f64]>::to_vec).collect();
+                Ok(model.predict(&features_for(model, &my_names, &my_rows, path)?)?)
+            })
+            .transpose()?;
     // `M_SA` reads `M_y`'s deviation as its last column, when it was trained so.
-    let p = match deviation.iter().copied().collect::<Option<Vec<f64>>>() {
+    let p = match &deviation {
         Some(d) => {
             let mut with_names = names.to_vec();
             with_names.push(arms::DEVIATION_FEATURE.into());
             let with_rows: Vec<Vec<f64>> = rows
                 .iter()
-                .zip(&d)
+                .zip(d)
                 .map(|(r, d)| r.iter().copied().chain([*d]).collect())
                 .collect();
             m.sa.predict(&features_for(&m.sa, &with_names, &with_rows, path)?)?
@@ -392,21 +391,25 @@ fn arms(
         .arms
         .iter()
         .zip(p)
-        .zip(rows.iter().zip(deviation))
-        .map(|((a, p), (row, d))| ArmEstimate {
-            section: si,
-            x_m: a.position,
-            kind: a.kind,
-            support_m: nearest(supports, a.position),
-            p_faulty: p,
-            f1_threshold: m.f1,
-            f2_threshold: m.f2,
-            faulty_f1: p >= m.f1,
-            faulty_f2: p >= m.f2,
-            nominal_y_m: row[nominal],
-            deviation_m: d,
-            lateral_m: d.map(|d| row[nominal] + d),
-            deviation_interval_m: d.zip(half).map(|(d, h)| [d - h, d + h]),
+        .zip(&rows)
+        .enumerate()
+        .map(|(i, ((a, p), row))| {
+            let d = deviation.as_ref().map(|d| d[i]);
+            ArmEstimate {
+                section: si,
+                x_m: a.position,
+                kind: a.kind,
+                support_m: nearest(supports, a.position),
+                p_faulty: p,
+                f1_threshold: m.f1,
+                f2_threshold: m.f2,
+                faulty_f1: p >= m.f1,
+                faulty_f2: p >= m.f2,
+                nominal_y_m: row[nominal],
+                deviation_m: d,
+                lateral_m: d.map(|d| row[nominal] + d),
+                deviation_interval_m: d.zip(half).map(|(d, h)| [d - h, d + h]),
+            }
         })
         .collect())
 }

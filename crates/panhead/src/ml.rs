@@ -86,7 +86,8 @@ pub struct SearchArgs {
     /// Number of base models (presets first, then random search).
     #[arg(long, default_value_t = 20)]
     max_models: usize,
-    /// `modulo`, `random`, `stratified` or `contiguous` (blocks in row order, scikit-learn's unshuffled `KFold`); default modulo (regression), stratified
+    /// `modulo`, `random`, `stratified` or `contiguous` (blocks in row order,
+    /// scikit-learn's unshuffled `KFold`); default modulo (regression), stratified
     /// (classification).
     #[arg(long)]
     fold_assignment: Option<FoldAssignment>,
