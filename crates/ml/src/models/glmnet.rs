@@ -68,18 +68,120 @@ fn soft(x: f64, t: f64) -> f64 {
     }
 }
 
+/// Below this many features a fit updates gradients through the weighted Gram matrix
+/// (glmnet's "covariance" updates: each coordinate step costs O(p) instead of O(n)), at or
+/// above it through the residual ("naive" updates, no p × p matrix); glmnet's own rule.
+const COVARIANCE_LIMIT: usize = 500;
+
+/// The weighted Gram matrix of `[1, z]` divided by `n`, `(p + 1)²` row-major (index 0 the
+/// intercept's column of ones), or `None` where the naive updates are used.
+fn gram(z: &[f64], p: usize, w: &[f64]) -> Option<Vec<f64>> {
+    if p >= COVARIANCE_LIMIT {
+        return None;
+    }
+    let q = p + 1;
+    let mut g = vec![0.0; q * q];
+    let mut a = vec![1.0; q];
+    for (row, &wi) in z.chunks_exact(p).zip(w) {
+        a[1..].copy_from_slice(row);
+        for i in 0..q {
+            let s = wi * a[i];
+            for (gij, aj) in g[i * q + i..(i + 1) * q].iter_mut().zip(&a[i..]) {
+                *gij += s * aj;
+            }
+        }
+    }
+    let n = w.len() as f64;
+    for i in 0..q {
+        for j in i..q {
+            g[i * q + j] /= n;
+            g[j * q + i] = g[i * q + j];
+        }
+    }
+    Some(g)
+}
+
 /// Cyclic coordinate descent on the weighted quadratic around `(b, β)`, in place, to a
-/// change below `tol` (in the objective's units); the working residual `r = u − b − z·β`.
+/// change below `tol` (in the objective's units); the working residual `r = u − b − z·β`
+/// is kept current. `gram` is [`gram`]'s matrix for these weights, if any.
 #[allow(clippy::too_many_arguments)]
 fn descend(
+    z: &[f64],
+    p: usize,
+    w: &[f64],
+    gram: Option<&[f64]>,
+    r: &mut [f64],
+    b: &mut f64,
+    beta: &mut [f64],
+    lambda: f64,
+    l1_ratio: f64,
+    tol: f64,
+) {
+    let (l1, l2) = (lambda * l1_ratio, lambda * (1.0 - l1_ratio));
+    let n = w.len() as f64;
+    let Some(g) = gram else {
+        return descend_naive(z, p, w, r, b, beta, l1, l2, tol);
+    };
+    let q = p + 1;
+    // grad[k] = (1/n)·Σ wᵢ·aᵢₖ·rᵢ with a = [1, z], kept current through the Gram matrix.
+    let mut grad = vec![0.0; q];
+    for ((row, &ri), &wi) in z.chunks_exact(p).zip(r.iter()).zip(w) {
+        grad[0] += wi * ri;
+        for (gk, zk) in grad[1..].iter_mut().zip(row) {
+            *gk += wi * ri * zk;
+        }
+    }
+    grad.iter_mut().for_each(|v| *v /= n);
+    let (b0, beta0) = (*b, beta.to_vec());
+    let moved = |grad: &mut [f64], k: usize, d: f64| {
+        for (gi, gik) in grad.iter_mut().zip(&g[k * q..(k + 1) * q]) {
+            *gi -= gik * d;
+        }
+    };
+    for _ in 0..100_000 {
+        let mut change: f64 = 0.0;
+        // The intercept: the weighted mean of the residual.
+        let db = grad[0] / g[0];
+        if db != 0.0 {
+            *b += db;
+            moved(&mut grad, 0, db);
+            change = change.max(g[0] * db * db);
+        }
+        for j in 0..p {
+            let v = g[(j + 1) * q + j + 1];
+            if v == 0.0 {
+                continue;
+            }
+            let new = soft(grad[j + 1] + v * beta[j], l1) / (v + l2);
+            let d = new - beta[j];
+            if d != 0.0 {
+                moved(&mut grad, j + 1, d);
+                beta[j] = new;
+                change = change.max(v * d * d);
+            }
+        }
+        if change < tol {
+            break;
+        }
+    }
+    let db = *b - b0;
+    let dbeta: Vec<f64> = beta.iter().zip(&beta0).map(|(a, c)| a - c).collect();
+    for (ri, row) in r.iter_mut().zip(z.chunks_exact(p)) {
+        *ri -= db + row.iter().zip(&dbeta).map(|(a, c)| a * c).sum::<f64>();
+    }
+}
+
+/// [`descend`] through the residual: each coordinate step reads and updates all `n` rows.
+#[allow(clippy::too_many_arguments)]
+fn descend_naive(
     z: &[f64],
     p: usize,
     w: &[f64],
     r: &mut [f64],
     b: &mut f64,
     beta: &mut [f64],
-    lambda: f64,
-    l1_ratio: f64,
+    l1: f64,
+    l2: f64,
     tol: f64,
 ) {
     let n = w.len() as f64;
@@ -94,10 +196,8 @@ fn descend(
                 / n
         })
         .collect();
-    let (l1, l2) = (lambda * l1_ratio, lambda * (1.0 - l1_ratio));
     for _ in 0..100_000 {
         let mut change: f64 = 0.0;
-        // The intercept: the weighted mean of the residual.
         let db = r.iter().zip(w).map(|(ri, wi)| ri * wi).sum::<f64>() / wsum;
         if db != 0.0 {
             *b += db;
@@ -146,11 +246,23 @@ pub(crate) fn gaussian_path(
     let null: f64 = y.iter().map(|v| (v - mean).powi(2)).sum::<f64>();
     let tol = thresh * (null / n as f64).max(1e-300);
     let w = vec![1.0; n];
+    let moments = gram(z, p, &w);
     let (mut b, mut beta) = (mean, vec![0.0; p]);
     let mut r: Vec<f64> = y.iter().map(|v| v - mean).collect();
     let mut out = Vec::with_capacity(lambdas.len());
     for &lambda in lambdas {
-        descend(z, p, &w, &mut r, &mut b, &mut beta, lambda, l1_ratio, tol);
+        descend(
+            z,
+            p,
+            &w,
+            moments.as_deref(),
+            &mut r,
+            &mut b,
+            &mut beta,
+            lambda,
+            l1_ratio,
+            tol,
+        );
         out.push(PathFit {
             lambda,
             intercept: b,
@@ -202,10 +314,12 @@ pub(crate) fn logistic_path(
                 r.push((t - q) / wi);
             }
             let (mut nb, mut nbeta) = (b, beta.clone());
+            let moments = gram(z, p, &w);
             descend(
                 z,
                 p,
                 &w,
+                moments.as_deref(),
                 &mut r,
                 &mut nb,
                 &mut nbeta,
@@ -320,5 +434,40 @@ mod tests {
         let fits = gaussian_path(&z, p, &y, 1.0, &[top, top * 0.99], THRESH);
         assert!(fits[0].beta.iter().all(|&b| b == 0.0), "{:?}", fits[0].beta);
         assert!(fits[1].beta.iter().filter(|&&b| b != 0.0).count() >= 1);
+    }
+
+    /// The covariance updates and the naive ones reach the same minimum, and both leave the
+    /// residual current, on a weighted problem with a constant and two collinear columns.
+    #[test]
+    fn covariance_and_naive_updates_agree() {
+        let (n, p) = (60, 6);
+        let mut z: Vec<f64> = (0..n * p)
+            .map(|k| (k * 7919 % 103) as f64 / 51.0 - 1.0)
+            .collect();
+        for row in z.chunks_exact_mut(p) {
+            row[4] = row[0] + row[1];
+            row[5] = 0.0;
+        }
+        let u: Vec<f64> = z.chunks_exact(p).map(|r| 1.5 * r[0] - r[2] + 0.3).collect();
+        let w: Vec<f64> = (0..n).map(|i| 0.1 + (i % 7) as f64 / 7.0).collect();
+        let solve = |gram: Option<&[f64]>| {
+            let (mut b, mut beta) = (0.0, vec![0.0; p]);
+            let mut r = u.clone();
+            descend(&z, p, &w, gram, &mut r, &mut b, &mut beta, 0.01, 0.7, 1e-20);
+            (b, beta, r)
+        };
+        let g = gram(&z, p, &w).unwrap();
+        let (b1, beta1, r1) = solve(Some(&g));
+        let (b2, beta2, r2) = solve(None);
+        assert!((b1 - b2).abs() < 1e-9, "{b1} {b2}");
+        for (a, c) in beta1.iter().zip(&beta2) {
+            assert!((a - c).abs() < 1e-9, "{beta1:?} {beta2:?}");
+        }
+        for (i, (row, ri)) in z.chunks_exact(p).zip(&r1).enumerate() {
+            let fit: f64 = b1 + row.iter().zip(&beta1).map(|(a, c)| a * c).sum::<f64>();
+            assert!((u[i] - fit - ri).abs() < 1e-12 && (ri - r2[i]).abs() < 1e-9);
+        }
+        assert_eq!(beta1[5], 0.0);
+        assert!(gram(&vec![0.0; COVARIANCE_LIMIT], COVARIANCE_LIMIT, &[1.0]).is_none());
     }
 }
