@@ -95,6 +95,7 @@ fn a_small_study_end_to_end() {
         assert_eq!(
             keys(m),
             [
+                "aucpr_ceiling",
                 "cv_arms",
                 "cv_deviation_rmse_m",
                 "cv_deviation_rmse_m_ci95",
@@ -105,6 +106,7 @@ fn a_small_study_end_to_end() {
                 "leader",
                 "physics_deviation_rmse_m",
                 "physics_deviation_rmse_m_ci95",
+                "sc2_deviation_rmse_m",
                 "sc3_arms",
                 "sc3_deviation_rmse_m",
                 "sc3_deviation_rmse_m_ci95",
@@ -124,6 +126,13 @@ fn a_small_study_end_to_end() {
         assert_eq!(m["cv_position_rmse_m"], m["cv_deviation_rmse_m"]);
         let c = m["interval_coverage"].as_f64().unwrap();
         assert!((0.0..=1.0).contains(&c) && m["interval_half_width_m"].as_f64().unwrap() > 0.0);
+        // The ceiling is an AUC-PR, at an error of the Sc2 arms alone.
+        let e = m["sc2_deviation_rmse_m"].as_f64().unwrap();
+        let ceiling = m["aucpr_ceiling"].as_f64().unwrap();
+        assert!(
+            e > 1e-4 && e < 0.2 && (0.0..=1.0).contains(&ceiling),
+            "{e} {ceiling}"
+        );
     }
     for speed in ["200", "300"] {
         assert_eq!(keys(&r["sa_paper8"][speed]), keys(&r["sa"][speed]));
@@ -174,6 +183,8 @@ fn a_small_study_end_to_end() {
         "importance_st_amp",
         "importance_st_ct",
         "importance_sa",
+        "arm_deviation",
+        "aucpr_ceiling",
     ];
     for f in figures {
         assert!(report.contains(&format!("figures/{f}.svg")));

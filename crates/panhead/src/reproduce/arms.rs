@@ -63,20 +63,24 @@ pub fn feature_names() -> Vec<String> {
     names
 }
 
-/// The arms of a set of runs as `M_y`'s rows: features, true deviation (m) and the
-/// physics estimate (m), runs in index order and arms along the line.
-struct ArmRows {
-    values: Vec<f64>,
-    deviation: Vec<f64>,
-    physics: Vec<f64>,
+/// The arms of a set of runs as `M_y`'s rows: features, true deviation (m), label and the
+/// physics estimate (m), runs in index order and arms along the line (the order of
+/// `table4.csv` and of `M_y`'s out-of-fold predictions).
+pub(crate) struct ArmRows {
+    pub values: Vec<f64>,
+    pub deviation: Vec<f64>,
+    /// 1 for a faulty arm, else 0.
+    pub faulty: Vec<f64>,
+    pub physics: Vec<f64>,
     /// Rows of each folder.
-    folder_rows: Vec<usize>,
+    pub folder_rows: Vec<usize>,
 }
 
-fn arm_rows(dirs: &[&Path], span: f64) -> Result<ArmRows, CliError> {
+pub(crate) fn arm_rows(dirs: &[&Path], span: f64) -> Result<ArmRows, CliError> {
     let mut rows = ArmRows {
         values: Vec::new(),
         deviation: Vec::new(),
+        faulty: Vec::new(),
         physics: Vec::new(),
         folder_rows: Vec::new(),
     };
@@ -104,6 +108,7 @@ fn arm_rows(dirs: &[&Path], span: f64) -> Result<ArmRows, CliError> {
                 }
                 arms.push((truth.x_m, t.features.as_slice()));
                 rows.deviation.push(truth.deviation_m);
+                rows.faulty.push(f64::from(u8::from(t.faulty)));
             }
             let (values, physics) = features(&arms, r.conditions.speed_kmh, span);
             rows.values.extend(values);
@@ -161,6 +166,74 @@ pub fn conformal_quantile(errors: &[f64], coverage: f64) -> f64 {
     }
     let rank = ((n as f64 + 1.0) * coverage).ceil() as usize;
     e[rank.clamp(1, n) - 1]
+}
+
+/// The AUC-PR within reach of a classifier that reads each arm's deviation with an error
+/// of σ (m): the mean over `draws` seeded draws of the AUC-PR of the score `|d + e|`,
+/// `e ~ N(0, σ²)`, against the arms' labels (`faulty`, 0/1). An ideal classifier knows the
+/// threshold and the deviation's distribution; ranking by `|d + e|` is what it can do.
+pub fn aucpr_ceiling(
+    deviation: &[f64],
+    faulty: &[f64],
+    sigma: f64,
+    draws: usize,
+    seed: u64,
+) -> f64 {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let draws = draws.max(1);
+    let mut total = 0.0;
+    for _ in 0..draws {
+        let score: Vec<f64> = deviation
+            .iter()
+            .map(|d| {
+                let e: f64 = StandardNormal.sample(&mut rng);
+                (d + sigma * e).abs()
+            })
+            .collect();
+        total += panhead_ml::BinaryCurve::new(faulty, &score).aucpr();
+    }
+    total / draws as f64
+}
+
+/// How `M_SA`'s signal limits it at one speed: `M_y`'s error on Scenario 2's arms and the
+/// AUC-PR an ideal classifier reaches with that error ([`aucpr_ceiling`]).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Ceiling {
+    /// `M_y`'s rms deviation error (m) on Scenario 2's arms, out of fold.
+    pub sc2_deviation_rmse_m: f64,
+    /// The ceiling at that error.
+    pub aucpr_at_error: f64,
+    /// `(σ m, ceiling)` at σ = 0, 2, …, 30 mm.
+    pub curve: Vec<(f64, f64)>,
+}
+
+/// Draws per point of [`Ceiling`].
+pub const CEILING_DRAWS: usize = 20;
+
+/// [`Ceiling`] of the Scenario 2 folder `sc2` given `M_y`'s out-of-fold predictions on
+/// its arms (in [`arm_rows`]' order).
+pub fn ceiling(sc2: &Path, span: f64, oof: &[f64], seed: u64) -> Result<Ceiling, CliError> {
+    let rows = arm_rows(&[sc2], span)?;
+    if oof.len() != rows.deviation.len() {
+        return Err(CliError::Usage(format!(
+            "{}: {} arms against {} out-of-fold predictions of M_y",
+            sc2.display(),
+            rows.deviation.len(),
+            oof.len()
+        )));
+    }
+    let error = rmse(&rows.deviation, oof);
+    let at = |sigma: f64| aucpr_ceiling(&rows.deviation, &rows.faulty, sigma, CEILING_DRAWS, seed);
+    Ok(Ceiling {
+        sc2_deviation_rmse_m: error,
+        aucpr_at_error: at(error),
+        curve: (0..=15)
+            .map(|k| 2e-3 * k as f64)
+            .map(|s| (s, at(s)))
+            .collect(),
+    })
 }
 
 /// Trains `M_y` on the arms of `train` (Scenario 1 and 2 folders), saves it to
@@ -240,6 +313,30 @@ mod tests {
         let e: Vec<f64> = (1..=19).map(f64::from).collect();
         assert_eq!(conformal_quantile(&e, 0.9), 18.0);
         assert_eq!(conformal_quantile(&[], 0.9), f64::INFINITY);
+    }
+
+    /// Exact reading: AUC-PR 1; reading lost in noise: the positives' share (a random
+    /// ranking's AUC-PR); in between it falls with σ.
+    #[test]
+    fn the_ceiling_runs_from_one_to_the_baseline() {
+        let n = 4000;
+        // Deviations spread over ±0.1 m; faulty above 0.05 m, a quarter of the arms.
+        let d: Vec<f64> = (0..n)
+            .map(|i| -0.1 + 0.2 * i as f64 / (n - 1) as f64)
+            .collect();
+        let y: Vec<f64> = d
+            .iter()
+            .map(|v| f64::from(u8::from(v.abs() > 0.075)))
+            .collect();
+        let share = y.iter().sum::<f64>() / n as f64;
+        assert!((aucpr_ceiling(&d, &y, 0.0, 3, 1) - 1.0).abs() < 1e-12);
+        let lost = aucpr_ceiling(&d, &y, 1e3, 20, 1);
+        assert!((lost - share).abs() < 0.02, "{lost} against {share}");
+        let c: Vec<f64> = [0.005, 0.01, 0.02, 0.04]
+            .iter()
+            .map(|&s| aucpr_ceiling(&d, &y, s, 10, 2))
+            .collect();
+        assert!(c.windows(2).all(|w| w[1] < w[0]) && c[0] < 1.0, "{c:?}");
     }
 
     #[test]

@@ -1,5 +1,6 @@
-//! The study's figures (paper Figs. 8, 11, 18, 20, 21, 22 and the permutation importance)
-//! as [`Figure`] data, and the two extra simulations they need.
+//! The study's figures (paper Figs. 8, 11, 17, 18, 20, 21, 22, the permutation importance
+//! and the per-arm deviation and AUC-PR ceiling) as [`Figure`] data, and the extra
+//! simulations they need.
 
 use std::path::Path;
 
@@ -11,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use super::plot::{self, Figure, Mark, Panel, Series};
 use super::report::PAPER;
-use super::{dataset_dir, read_json, speed_key, write_json, Profile, Progress, SpeedOutcome};
+use super::{arms, dataset_dir, read_json, speed_key, write_json, Profile, Progress, SpeedOutcome};
 use crate::error::CliError;
 
 /// Fig. 8's run: windowed SAWP and `Rt_stag` along the line.
@@ -177,6 +178,15 @@ pub fn draw_all(
             fig22(outcomes),
         ),
     ];
+    let [deviation, ceiling] = arm_figures(dir, profile, outcomes)?;
+    figures.push((
+        "M_y: each steady arm's estimated against true deviation from nominal, out of fold on the arms of Scenarios 1 and 2, beside Table 4's physics columns alone (at most 800 arms drawn per series).".to_string(),
+        deviation,
+    ));
+    figures.push((
+        "AUC-PR of M_SA (Scenario 2 CV) against M_y's error on the same arms, beside the AUC-PR an ideal classifier reaches reading each arm's deviation with that error (each speed's Scenario 2 arms, 20 draws per point) and the paper's mean.".to_string(),
+        ceiling,
+    ));
     for (k, model) in super::MODELS.iter().enumerate() {
         figures.push((
             format!("Permutation importance of M_{model} on Scenario 3 (ten most important features; {} shuffles each).", profile.importance_repeats),
@@ -280,6 +290,116 @@ fn fig11(dir: &Path, profile: &Profile) -> Result<Figure, CliError> {
             s,
         )],
     })
+}
+
+/// Every `k`-th point, `k` the smallest stride that leaves at most `max`.
+fn thin(points: Vec<(f64, f64)>, max: usize) -> Vec<(f64, f64)> {
+    let stride = points.len().div_ceil(max.max(1)).max(1);
+    points.into_iter().step_by(stride).collect()
+}
+
+/// The per-arm figures (issue #28, item 5): estimated against true deviation per speed,
+/// and `M_SA`'s AUC-PR against `M_y`'s error beside the ceiling of an ideal classifier.
+fn arm_figures(
+    dir: &Path,
+    profile: &Profile,
+    outcomes: &[SpeedOutcome],
+) -> Result<[Figure; 2], CliError> {
+    let mm = 1000.0;
+    let span = profile.setup.line.catenary.geometry.span_length;
+    let mut panels = Vec::new();
+    for o in outcomes {
+        let (sc1, sc2) = (
+            dataset_dir(dir, "sc1", o.speed_kmh),
+            dataset_dir(dir, "sc2", o.speed_kmh),
+        );
+        let rows = arms::arm_rows(&[&sc1, &sc2], span)?;
+        let oof = &o.arm_lateral.cv.leader_oof;
+        if oof.len() != rows.deviation.len() {
+            return Err(CliError::Usage(format!(
+                "M_y at {} km/h holds {} out-of-fold predictions for {} arms: the datasets \
+                 changed after its search (remove models/my_{}.*)",
+                speed_key(o.speed_kmh),
+                oof.len(),
+                rows.deviation.len(),
+                speed_key(o.speed_kmh)
+            )));
+        }
+        let true_mm: Vec<f64> = rows.deviation.iter().map(|v| mm * v).collect();
+        let est = |v: &[f64]| -> Vec<(f64, f64)> {
+            thin(
+                zip(&true_mm, &v.iter().map(|e| mm * e).collect::<Vec<_>>()),
+                800,
+            )
+        };
+        let (lo, hi) = true_mm
+            .iter()
+            .fold((0.0f64, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+        panels.push(xy(
+            &format!("{} km/h", speed_key(o.speed_kmh)),
+            "true deviation (mm)",
+            "estimated deviation (mm)",
+            vec![
+                series(
+                    &format!(
+                        "Table 4 physics ({:.1} mm rms)",
+                        mm * panhead_ml::rmse(&rows.deviation, &rows.physics)
+                    ),
+                    est(&rows.physics),
+                    Mark::Points,
+                ),
+                series(
+                    &format!(
+                        "M_y out of fold ({:.1} mm rms)",
+                        mm * panhead_ml::rmse(&rows.deviation, oof)
+                    ),
+                    est(oof),
+                    Mark::Points,
+                ),
+                series("estimate = truth", vec![(lo, lo), (hi, hi)], Mark::Dashed),
+            ],
+        ));
+    }
+    let deviation = Figure {
+        name: "arm_deviation".into(),
+        grid: (1, outcomes.len().max(1)),
+        panel_size: (480, 440),
+        panels,
+    };
+    let paper = PAPER.sa.iter().map(|p| p.2).sum::<f64>() / PAPER.sa.len() as f64;
+    let top = outcomes
+        .iter()
+        .flat_map(|o| o.ceiling.curve.last().map(|p| mm * p.0))
+        .fold(0.0f64, f64::max);
+    let mut series_list = vec![series(
+        &format!("paper's M_SA, mean of the speeds ({paper:.3})"),
+        vec![(0.0, paper), (top, paper)],
+        Mark::Dashed,
+    )];
+    for o in outcomes {
+        let v = speed_key(o.speed_kmh);
+        let curve = o.ceiling.curve.iter().map(|&(e, a)| (mm * e, a)).collect();
+        series_list.push(series(&format!("ceiling, {v} km/h"), curve, Mark::Line));
+        if let Some(c) = &o.sa.cv.classification {
+            series_list.push(series(
+                &format!("M_SA, {v} km/h"),
+                vec![(mm * o.ceiling.sc2_deviation_rmse_m, c.aucpr)],
+                Mark::Points,
+            ));
+        }
+    }
+    let ceiling = Figure {
+        name: "aucpr_ceiling".into(),
+        grid: (1, 1),
+        panel_size: (760, 500),
+        panels: vec![xy(
+            "AUC-PR against the per-arm error (Scenario 2)",
+            "per-arm deviation error, rms (mm)",
+            "AUC-PR",
+            series_list,
+        )],
+    };
+    Ok([deviation, ceiling])
 }
 
 fn fig17(cases: &[DispersionCase]) -> Figure {

@@ -118,6 +118,8 @@ pub struct SpeedOutcome {
     pub sa_paper8: ClassifierOutcome,
     /// `M_y`: every arm's lateral deviation with its interval.
     pub arm_lateral: arms::ArmOutcome,
+    /// The AUC-PR that `M_y`'s error on Scenario 2 leaves within reach.
+    pub ceiling: arms::Ceiling,
 }
 
 /// Wall-clock seconds of each stage (reused work costs nothing).
@@ -555,6 +557,12 @@ fn models(
             classifier(&model, cv, &sc3, profile, resamples, my.map(|m| m.1))
         })?);
     }
+    let ceiling = arms::ceiling(
+        &sc2,
+        profile.setup.line.catenary.geometry.span_length,
+        sc2_my,
+        profile.seed,
+    )?;
     let mut regression = regression.into_iter();
     let mut sa = sa.into_iter();
     Ok(SpeedOutcome {
@@ -564,6 +572,7 @@ fn models(
         sa: sa.next().expect("sa"),
         sa_paper8: sa.next().expect("sa_paper8"),
         arm_lateral,
+        ceiling,
     })
 }
 

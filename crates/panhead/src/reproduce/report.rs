@@ -6,7 +6,7 @@ use std::path::Path;
 use panhead_datasets::Manifest;
 use serde_json::{json, Map, Value};
 
-use super::arms::ArmOutcome;
+use super::arms::{ArmOutcome, Ceiling};
 use super::{speed_key, ClassifierOutcome, Profile, SpeedOutcome, Timings};
 use crate::error::CliError;
 use crate::output::Out;
@@ -83,7 +83,7 @@ fn classifier_json(o: &ClassifierOutcome) -> Value {
 
 /// `M_y`'s entry of `results.json` at one speed (m). The nominal position is known, so
 /// the position's error is the deviation's.
-fn arm_json(o: &ArmOutcome) -> Value {
+fn arm_json(o: &ArmOutcome, c: &Ceiling) -> Value {
     let cv = o.cv.regression.as_ref().expect("regression");
     let pair = |v: Option<(f64, [f64; 2])>| match v {
         Some((r, ci)) => (num(r), json!([num(ci[0]), num(ci[1])])),
@@ -106,6 +106,8 @@ fn arm_json(o: &ArmOutcome) -> Value {
         "sc3_arms": o.sc3_rows,
         "cv_arms": o.cv.rows,
         "leader": o.cv.leader,
+        "sc2_deviation_rmse_m": num(c.sc2_deviation_rmse_m),
+        "aucpr_ceiling": num(c.aucpr_at_error),
     })
 }
 
@@ -132,7 +134,7 @@ pub fn results_json(profile: &Profile, outcomes: &[SpeedOutcome], t: &Timings) -
         }
         sa.insert(key.clone(), classifier_json(&o.sa));
         paper8.insert(key.clone(), classifier_json(&o.sa_paper8));
-        lateral.insert(key, arm_json(&o.arm_lateral));
+        lateral.insert(key, arm_json(&o.arm_lateral, &o.ceiling));
     }
     json!({
         "profile": profile.name,
@@ -425,6 +427,24 @@ pub fn markdown(
                 a.cv.rows,
                 a.sc3_rows,
                 a.cv.leader
+            ),
+        );
+    }
+    push(&mut s, String::new());
+    push(&mut s, format!("What `M_y`'s error leaves `M_SA` (Scenario 2 CV): the ceiling is the AUC-PR of an ideal classifier that ranks Scenario 2's arms by their true deviation read with that error (mean of {} seeded draws; figure `aucpr_ceiling`).\n", super::arms::CEILING_DRAWS));
+    push(&mut s, "| speed (km/h) | `M_y` error on Sc2 arms (mm) | ceiling AUC-PR at that error | `M_SA` Sc2 CV AUC-PR | paper |".into());
+    push(&mut s, "|---|---|---|---|---|".into());
+    for o in outcomes {
+        let cv = o.sa.cv.classification.as_ref().expect("classification");
+        push(
+            &mut s,
+            format!(
+                "| {} | {:.1} | {:.3} | {:.3} | {} |",
+                speed_key(o.speed_kmh),
+                1e3 * o.ceiling.sc2_deviation_rmse_m,
+                o.ceiling.aucpr_at_error,
+                cv.aucpr,
+                paper_sa(o.speed_kmh).map_or("—".into(), |p| format!("{:.3}", p.2))
             ),
         );
     }
