@@ -25,6 +25,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::batch::BatchOptions;
 use crate::error::DatasetError;
+use crate::files::io;
+pub use crate::files::write_atomic;
 use crate::scenario::{simulation_seed, Conditions, Scenario, SimulationDraw};
 use crate::simulation::{
     table3_names, table4_feature_names, ArmTruth, Detection, SimulationResult, StudySetup,
@@ -242,25 +244,6 @@ pub struct RunRecord {
     pub table3: Vec<f64>,
     /// Table 4's rows.
     pub table4: Vec<Table4Row>,
-}
-
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> DatasetError + '_ {
-    move |source| DatasetError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
-/// Writes `bytes` to `path` through a temporary name in the same folder and a rename, so
-/// a reader never sees a partial file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), DatasetError> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp"));
-    fs::write(&tmp, bytes).map_err(io(&tmp))?;
-    fs::rename(&tmp, path).map_err(io(path))
 }
 
 fn record_path(dir: &Path, index: u64) -> PathBuf {

@@ -83,3 +83,16 @@ pub enum DatasetError {
     #[error("the run has no sensor named {0:?} (the flexible-strip pantograph's sensors are leading_right, leading_left, trailing_right, trailing_left)")]
     MissingSensor(String),
 }
+
+/// Fails with `field = value: must be allowed` unless `ok` and `value` is finite.
+pub(crate) fn check(field: &str, value: f64, ok: bool, allowed: &str) -> Result<(), DatasetError> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(DatasetError::InvalidParameter {
+            field: field.into(),
+            value,
+            allowed: allowed.into(),
+        })
+    }
+}

@@ -17,8 +17,8 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 
-use crate::error::DatasetError;
-use crate::simulation::StudySetup;
+use crate::error::{check, DatasetError};
+use crate::setup::StudySetup;
 
 /// How `St_amp` and `St_ct` are drawn (m).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -189,19 +189,6 @@ impl Default for Scenario {
             faulty_threshold: 0.05,
             setup: StudySetup::default(),
         }
-    }
-}
-
-/// Fails with `field = value: must be allowed` unless `ok` and `value` is finite.
-pub(crate) fn check(field: &str, value: f64, ok: bool, allowed: &str) -> Result<(), DatasetError> {
-    if ok && value.is_finite() {
-        Ok(())
-    } else {
-        Err(DatasetError::InvalidParameter {
-            field: field.into(),
-            value,
-            allowed: allowed.into(),
-        })
     }
 }
 

@@ -4,136 +4,19 @@
 
 use panhead_features::{
     detect_steady_arms, table3, table4, table4_deviation, table4_deviation_names, table4_names,
-    DetectionConfig, Extremum, SteadyArm, Table3Config,
+    Extremum, SteadyArm, Table3Config,
 };
-use panhead_interaction_solver::{
-    IntegrationParameters, PantographRun, Run, RunOutput, SpeedProfile, StructureVariant,
-};
-use panhead_ocl_model::{LineCounts, StaggerConfig, StaggerGeometry};
-use panhead_pantograph::{FlexibleConfig, FlexiblePantograph};
+use panhead_interaction_solver::{PantographRun, Run, RunOutput, SpeedProfile, StructureVariant};
+use panhead_ocl_model::{StaggerConfig, StaggerGeometry};
+use panhead_pantograph::FlexiblePantograph;
 use serde::{Deserialize, Serialize};
 
+use crate::error::check;
 use crate::error::DatasetError;
-use crate::line::{Line, LineConfig};
-use crate::process::{Processing, Processor, RunWindows};
-use crate::scenario::{check, Conditions, SimulationDraw};
-
-/// Everything fixed across the simulations of a study: the line, the pantograph, the
-/// integration and the signal processing.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-#[non_exhaustive]
-pub struct StudySetup {
-    /// The line (paper: 14 spans).
-    pub line: LineConfig,
-    /// The pantograph (the paper's flexible-strip model).
-    pub pantograph: FlexibleConfig,
-    /// Time integration and contact.
-    pub integration: IntegrationParameters,
-    /// SAWP band and windows.
-    pub processing: Processing,
-    /// Prominence of the relative extrema of Table 3's features 7–8; paper 0.2.
-    pub extremum_prominence: f64,
-    /// Steady-arm detection: minimum prominence; paper 0.15.
-    pub detection_prominence: f64,
-    /// Steady-arm detection: minimum width at half prominence (m); paper 10.
-    pub detection_width: f64,
-    /// Table 4's reading of `Rt_stag` as a lateral position: the node `y₀` of each strip
-    /// (leading, trailing; m) in `rt = g·artanh(y/y₀)`, or `None` for the straight line
-    /// `rt = g·y` ([`panhead_features::table4_deviation`]). Default
-    /// [`DEFAULT_SATURATION`]; files written before it existed (manifests, profiles) read
-    /// as `None` ([`StudySetup::legacy_json`]).
-    pub deviation_saturation_m: Option<[f64; 2]>,
-    /// Steady-arm detection keeps at most one arm per span of the line, on a comb fitted
-    /// to the run ([`panhead_features::one_per_span`]); `false`: every extremum that
-    /// passes the thresholds (the paper's rule). Default `true`; files written before it
-    /// existed read as `false` ([`StudySetup::legacy_json`]).
-    pub detection_one_per_span: bool,
-}
-
-/// The default `deviation_saturation_m`: `y₀` of `rt = g·artanh(y/y₀)` fitted (least
-/// squares, `g` free) to the mean extremes of `Rt_stag` against `St_amp` 0.05–0.30 m on
-/// the nominal line at 300 km/h (Fig. 11's runs of `panhead validate stagger`, default
-/// band): 0.460 m for the leading strip, 0.386 m for the trailing one
-/// (`docs/lateral-signal.md`). A property of the line and pantograph, not of any dataset.
-pub const DEFAULT_SATURATION: [f64; 2] = [0.460, 0.386];
-
-impl Default for StudySetup {
-    fn default() -> Self {
-        Self {
-            line: LineConfig::default(),
-            pantograph: FlexibleConfig::default(),
-            integration: IntegrationParameters::default(),
-            processing: Processing::default(),
-            extremum_prominence: 0.2,
-            detection_prominence: 0.15,
-            detection_width: 10.0,
-            deviation_saturation_m: Some(DEFAULT_SATURATION),
-            detection_one_per_span: true,
-        }
-    }
-}
-
-impl StudySetup {
-    /// The counts of the line the draws need.
-    pub fn counts(&self) -> Result<LineCounts, DatasetError> {
-        let line = Line::new(&self.line)?;
-        Ok(LineCounts {
-            steady_arms: line.steady_arms().len(),
-            droppers: line.catenary().droppers().len(),
-            length: line.supports()[line.supports().len() - 1],
-        })
-    }
-
-    /// Reads a setup written as JSON before `deviation_saturation_m` or
-    /// `detection_one_per_span` existed as what it was made with: a missing key of the
-    /// object `setup` is set to `null` (the straight-line reading) or `false` (every
-    /// extremum). Readers of stored manifests and profiles call this first; files a user
-    /// writes (TOML) take the current defaults instead.
-    pub fn legacy_json(setup: &mut serde_json::Value) {
-        if let Some(map) = setup.as_object_mut() {
-            map.entry("deviation_saturation_m")
-                .or_insert(serde_json::Value::Null);
-            map.entry("detection_one_per_span")
-                .or_insert(serde_json::Value::Bool(false));
-        }
-    }
-
-    /// Checks what can be checked without building the line.
-    pub fn validate(&self) -> Result<(), DatasetError> {
-        self.line.catenary.validate()?;
-        self.integration.validate()?;
-        self.processing.band.validate()?;
-        self.processing.window.validate()?;
-        panhead_features::check_saturation(self.deviation_saturation_m)?;
-        for (field, v) in [
-            ("setup.extremum_prominence", self.extremum_prominence),
-            ("setup.detection_prominence", self.detection_prominence),
-            ("setup.detection_width", self.detection_width),
-        ] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(DatasetError::InvalidParameter {
-                    field: field.into(),
-                    value: v,
-                    allowed: "finite and ≥ 0".into(),
-                });
-            }
-        }
-        Ok(())
-    }
-
-    /// The steady-arm detection this setup asks for.
-    pub fn detection(&self) -> DetectionConfig {
-        DetectionConfig {
-            min_prominence: self.detection_prominence,
-            min_width: self.detection_width,
-            spacing: self.processing.window.hop(),
-            span: self
-                .detection_one_per_span
-                .then_some(self.line.catenary.geometry.span_length),
-        }
-    }
-}
+use crate::line::Line;
+use crate::process::{Processor, RunWindows};
+use crate::scenario::{Conditions, SimulationDraw};
+pub use crate::setup::{StudySetup, DEFAULT_SATURATION};
 
 /// A steady arm as installed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -151,7 +151,7 @@ impl Table {
 
     /// Writes `stem.csv` and `stem.parquet` in `dir`, each through a temporary name.
     pub fn write(&self, dir: &std::path::Path, stem: &str) -> Result<(), DatasetError> {
-        crate::dataset::write_atomic(&dir.join(format!("{stem}.csv")), self.to_csv().as_bytes())?;
-        crate::dataset::write_atomic(&dir.join(format!("{stem}.parquet")), &self.to_parquet()?)
+        crate::files::write_atomic(&dir.join(format!("{stem}.csv")), self.to_csv().as_bytes())?;
+        crate::files::write_atomic(&dir.join(format!("{stem}.parquet")), &self.to_parquet()?)
     }
 }
