@@ -84,15 +84,18 @@ pub enum DatasetError {
     MissingSensor(String),
 }
 
-/// Fails with `field = value: must be allowed` unless `ok` and `value` is finite.
+/// Fails with `field = value: must be allowed` unless `ok` and `value` is finite
+/// ([`panhead_check::holds`]).
 pub(crate) fn check(field: &str, value: f64, ok: bool, allowed: &str) -> Result<(), DatasetError> {
-    if ok && value.is_finite() {
-        Ok(())
-    } else {
-        Err(DatasetError::InvalidParameter {
-            field: field.into(),
-            value,
-            allowed: allowed.into(),
-        })
+    Ok(panhead_check::holds(field, value, ok, allowed)?)
+}
+
+impl From<panhead_check::Violation> for DatasetError {
+    fn from(v: panhead_check::Violation) -> Self {
+        DatasetError::InvalidParameter {
+            field: v.field,
+            value: v.value,
+            allowed: v.allowed,
+        }
     }
 }

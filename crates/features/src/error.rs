@@ -49,8 +49,8 @@ pub enum FeatureError {
 }
 
 pub(crate) fn check_finite(field: &str, x: &[f64]) -> Result<(), FeatureError> {
-    match x.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(FeatureError::NonFinite {
+    match panhead_check::first_non_finite(x) {
+        Some((index, _)) => Err(FeatureError::NonFinite {
             field: field.into(),
             index,
         }),

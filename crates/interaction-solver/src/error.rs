@@ -88,20 +88,22 @@ impl PartialEq for ModelError {
     }
 }
 
+/// [`panhead_check::min`] as this crate's error.
 pub(crate) fn check_min(
     field: &str,
     value: f64,
     lo: f64,
     inclusive: bool,
 ) -> Result<(), SolverError> {
-    let ok = value.is_finite() && if inclusive { value >= lo } else { value > lo };
-    if ok {
-        Ok(())
-    } else {
-        Err(SolverError::InvalidParameter {
-            field: field.to_string(),
-            value,
-            allowed: format!("finite and {} {lo}", if inclusive { "≥" } else { ">" }),
-        })
+    Ok(panhead_check::min(field, value, lo, inclusive)?)
+}
+
+impl From<panhead_check::Violation> for SolverError {
+    fn from(v: panhead_check::Violation) -> Self {
+        SolverError::InvalidParameter {
+            field: v.field,
+            value: v.value,
+            allowed: v.allowed,
+        }
     }
 }

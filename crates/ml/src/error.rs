@@ -115,15 +115,18 @@ pub enum MlError {
 /// Result alias of this crate.
 pub type Result<T> = std::result::Result<T, MlError>;
 
-/// Checks `value` against `[min, max]`, naming the field in the error.
+/// Checks `value` against `[min, max]`, naming the field in the error
+/// ([`panhead_check::range`]).
 pub(crate) fn check_range(field: &str, value: f64, min: f64, max: f64) -> Result<()> {
-    if value >= min && value <= max {
-        Ok(())
-    } else {
-        Err(MlError::InvalidParameter {
-            field: field.to_string(),
-            value: value.to_string(),
-            allowed: format!("in [{min}, {max}]"),
-        })
+    Ok(panhead_check::range(field, value, min, max)?)
+}
+
+impl From<panhead_check::Violation> for MlError {
+    fn from(v: panhead_check::Violation) -> Self {
+        MlError::InvalidParameter {
+            field: v.field,
+            value: v.value.to_string(),
+            allowed: v.allowed,
+        }
     }
 }

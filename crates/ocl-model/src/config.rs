@@ -261,18 +261,10 @@ impl Default for MeshConfig {
     }
 }
 
-/// Fails unless `value` is finite and `lo < value` (`lo ≤ value` when `inclusive`).
+/// Fails unless `value` is finite and `lo < value` (`lo ≤ value` when `inclusive`):
+/// [`panhead_check::min`].
 pub(crate) fn check_min(field: &str, value: f64, lo: f64, inclusive: bool) -> Result<(), OclError> {
-    let ok = value.is_finite() && if inclusive { value >= lo } else { value > lo };
-    if ok {
-        Ok(())
-    } else {
-        Err(OclError::InvalidParameter {
-            field: field.to_string(),
-            value,
-            allowed: format!("finite and {} {lo}", if inclusive { "≥" } else { ">" }),
-        })
-    }
+    Ok(panhead_check::min(field, value, lo, inclusive)?)
 }
 
 fn check_count(field: &str, value: usize, lo: usize) -> Result<(), OclError> {
@@ -445,13 +437,5 @@ pub const MAX_DESIGN_BYTES: f64 = 2e9;
 
 /// Fails unless `value` is finite.
 pub(crate) fn check_finite(field: &str, value: f64) -> Result<(), OclError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(OclError::InvalidParameter {
-            field: field.to_string(),
-            value,
-            allowed: "a finite number".into(),
-        })
-    }
+    Ok(panhead_check::holds(field, value, true, "a finite number")?)
 }

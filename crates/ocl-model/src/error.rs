@@ -63,3 +63,13 @@ pub enum OclError {
     #[error("initial static problem failed: {0}")]
     Design(String),
 }
+
+impl From<panhead_check::Violation> for OclError {
+    fn from(v: panhead_check::Violation) -> Self {
+        OclError::InvalidParameter {
+            field: v.field,
+            value: v.value,
+            allowed: v.allowed,
+        }
+    }
+}

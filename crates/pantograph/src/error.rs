@@ -40,20 +40,22 @@ pub enum PantographError {
     Numerical(String),
 }
 
+/// [`panhead_check::min`] as this crate's error.
 pub(crate) fn check_min(
     field: &str,
     value: f64,
     lo: f64,
     inclusive: bool,
 ) -> Result<(), PantographError> {
-    let ok = value.is_finite() && if inclusive { value >= lo } else { value > lo };
-    if ok {
-        Ok(())
-    } else {
-        Err(PantographError::InvalidParameter {
-            field: field.to_string(),
-            value,
-            allowed: format!("finite and {} {lo}", if inclusive { "≥" } else { ">" }),
-        })
+    Ok(panhead_check::min(field, value, lo, inclusive)?)
+}
+
+impl From<panhead_check::Violation> for PantographError {
+    fn from(v: panhead_check::Violation) -> Self {
+        PantographError::InvalidParameter {
+            field: v.field,
+            value: v.value,
+            allowed: v.allowed,
+        }
     }
 }

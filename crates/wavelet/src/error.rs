@@ -60,30 +60,32 @@ pub enum WaveletError {
     },
 }
 
+/// [`panhead_check::min`] as this crate's error.
 pub(crate) fn check_min(
     field: &str,
     value: f64,
     lo: f64,
     inclusive: bool,
 ) -> Result<(), WaveletError> {
-    let ok = value.is_finite() && if inclusive { value >= lo } else { value > lo };
-    if ok {
-        Ok(())
-    } else {
-        Err(WaveletError::InvalidParameter {
-            field: field.to_string(),
-            value,
-            allowed: format!("finite and {} {lo}", if inclusive { "≥" } else { ">" }),
-        })
+    Ok(panhead_check::min(field, value, lo, inclusive)?)
+}
+
+impl From<panhead_check::Violation> for WaveletError {
+    fn from(v: panhead_check::Violation) -> Self {
+        WaveletError::InvalidParameter {
+            field: v.field,
+            value: v.value,
+            allowed: v.allowed,
+        }
     }
 }
 
 pub(crate) fn check_finite(field: &str, x: &[f64]) -> Result<(), WaveletError> {
-    match x.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(WaveletError::NonFinite {
+    match panhead_check::first_non_finite(x) {
+        Some((index, value)) => Err(WaveletError::NonFinite {
             field: field.to_string(),
             index,
-            value: x[index],
+            value,
         }),
         None => Ok(()),
     }
