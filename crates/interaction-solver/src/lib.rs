@@ -89,7 +89,7 @@ pub use panhead_ocl_model::banded::{BandedCholesky, SymBanded};
 pub use params::IntegrationParameters;
 pub use setup::{LineGeometry, PantographRun};
 pub use solver::{
-    check_run_steps, l2_cache_bytes, lane_width_for_cache, Run, RunSpec, Simulation, Stepper,
-    LANES, LANE_WIDTHS, MAX_RUN_STEPS,
+    check_run_steps, l2_cache_bytes, lane_width_for_cache, Run, RunSpec, Simulation, StepOutcome,
+    Stepper, LANES, LANE_WIDTHS, MAX_RUN_STEPS,
 };
 pub use structure::{ContactPoint, Structure, StructureVariant, TensionOnly, MAX_POINT_DOFS};

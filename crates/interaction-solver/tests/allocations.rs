@@ -6,7 +6,7 @@
 use std::alloc::System;
 
 use panhead_interaction_solver::{
-    IntegrationParameters, LineGeometry, PantographRun, RunSpec, Simulation,
+    IntegrationParameters, LineGeometry, PantographRun, RunSpec, Simulation, StepOutcome,
 };
 use panhead_ocl_model::{Catenary, CatenaryConfig};
 use panhead_pantograph::{
@@ -35,7 +35,7 @@ fn allocations_per_step(
         duration: 0.5,
     };
     let mut first = sim.start(&spec).unwrap();
-    while first.step().unwrap() {}
+    while first.step().unwrap() == StepOutcome::Stepped {}
     let mut run = sim.start(&spec).unwrap();
     for _ in 0..200 {
         run.step().unwrap();
@@ -44,7 +44,7 @@ fn allocations_per_step(
     while {
         let capacity = run.output().slack_events.capacity();
         let region = Region::new(GLOBAL);
-        let more = run.step().unwrap();
+        let more = run.step().unwrap() == StepOutcome::Stepped;
         let change = region.change();
         let n = change.allocations + change.reallocations;
         if run.output().slack_events.capacity() != capacity {

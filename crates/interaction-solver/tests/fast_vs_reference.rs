@@ -7,6 +7,7 @@ use common::max_diff;
 use panhead_interaction_solver::reference::reference_contact_forces;
 use panhead_interaction_solver::{
     IntegrationParameters, LineGeometry, PantographRun, Simulation, SolverError, SpeedProfile,
+    StepOutcome,
 };
 use panhead_ocl_model::{Catenary, CatenaryConfig};
 use panhead_pantograph::{
@@ -343,10 +344,10 @@ fn stepping_equals_a_whole_run() {
     let mut run = sim.start(&spec).unwrap();
     assert_eq!(run.steps(), 2000);
     let mut forces = Vec::new();
-    while run.step().unwrap() {
+    while run.step().unwrap() == StepOutcome::Stepped {
         forces.push(run.contact_forces()[0]);
     }
-    assert!(!run.step().unwrap());
+    assert_eq!(run.step().unwrap(), StepOutcome::Finished);
     assert!((run.time() - 0.5).abs() < 1e-12);
     assert_eq!(forces, whole.contacts[0].force);
     assert_eq!(run.output().sensors[0].acceleration.len(), 2000);

@@ -426,7 +426,9 @@ impl Run for Indexed<'_, '_> {
 /// (hardware in the loop, long lines) instead of waiting for the whole trace.
 ///
 /// ```
-/// use panhead_interaction_solver::{IntegrationParameters, LineGeometry, PantographRun, RunSpec, Simulation};
+/// use panhead_interaction_solver::{
+///     IntegrationParameters, LineGeometry, PantographRun, RunSpec, Simulation, StepOutcome,
+/// };
 /// use panhead_ocl_model::{Catenary, CatenaryConfig};
 /// use panhead_pantograph::{LumpedConfig, LumpedPantograph};
 ///
@@ -442,10 +444,11 @@ impl Run for Indexed<'_, '_> {
 ///     duration: 0.1,
 /// };
 /// let mut run = sim.start(&spec)?;
-/// while run.step()? {
+/// while run.step()? == StepOutcome::Stepped {
 ///     let f = run.contact_forces()[0];
 ///     assert!(f >= 0.0);
 /// }
+/// assert_eq!(run.step()?, StepOutcome::Finished);
 /// assert_eq!(run.finish().contacts[0].force.len(), 400);
 /// # Ok(())
 /// # }
@@ -454,14 +457,26 @@ pub struct Stepper<'r> {
     batch: Batch<'r, &'r RunSpec<'r>, 1>,
 }
 
+/// What a call of [`Stepper::step`] did, and why it stopped there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum StepOutcome {
+    /// One time step was taken; the run goes on.
+    Stepped,
+    /// The run had reached its duration: nothing was done (and nothing will be).
+    Finished,
+}
+
 impl Stepper<'_> {
-    /// Advances one time step; `false`, doing nothing, once the run's duration is reached.
-    pub fn step(&mut self) -> Result<bool, SolverError> {
+    /// Advances one time step, or reports [`StepOutcome::Finished`], doing nothing, once
+    /// the run's duration is reached. A step that fails (the contact iteration did not
+    /// settle, a non-finite state) is an error.
+    pub fn step(&mut self) -> Result<StepOutcome, SolverError> {
         if self.batch.lane(0).is_done() {
-            return Ok(false);
+            return Ok(StepOutcome::Finished);
         }
         self.batch.step()?;
-        Ok(true)
+        Ok(StepOutcome::Stepped)
     }
 
     /// Time reached (s).
