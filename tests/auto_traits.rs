@@ -14,7 +14,7 @@ fn shared_types_are_send_and_sync() {
     send_sync::<solver::RunOutput>();
     send_sync::<solver::IntegrationParameters>();
     send_sync::<solver::SolverError>();
-    send_sync::<solver::ContactPoint>();
+    send_sync::<solver::StructurePoint>();
     send_sync::<solver::ModelError>();
     send::<solver::Stepper<'static>>();
     send_sync::<panhead_ocl_model::Catenary>();

@@ -10,8 +10,8 @@
 //! the same string against the closed form of a force moving on it.
 
 use panhead_interaction_solver::{
-    ContactPoint, IntegrationParameters, LineGeometry, PantographRun, Simulation, SolverError,
-    Structure, SymBanded, TensionOnly,
+    IntegrationParameters, LineGeometry, PantographRun, Simulation, SolverError, Structure,
+    StructurePoint, SymBanded, TensionOnly,
 };
 use panhead_pantograph::{LumpedConfig, LumpedPantograph};
 
@@ -92,7 +92,7 @@ impl Structure for TautString {
     fn tension_only(&self) -> Vec<TensionOnly> {
         Vec::new()
     }
-    fn contact_point(&self, x: f64) -> Result<ContactPoint, SolverError> {
+    fn contact_point(&self, x: f64) -> Result<StructurePoint, SolverError> {
         if !(0.0..=self.length).contains(&x) {
             return Err(SolverError::structure(OffTheString(x)));
         }
@@ -103,7 +103,7 @@ impl Structure for TautString {
             (x / le - i as f64).powi(2),
             (x / le - i as f64).powi(3),
         );
-        ContactPoint::new(&[
+        StructurePoint::new(&[
             (2 * i, 1.0 - 3.0 * s2 + 2.0 * s3),
             (2 * i + 1, le * (s - 2.0 * s2 + s3)),
             (2 * i + 2, 3.0 * s2 - 2.0 * s3),

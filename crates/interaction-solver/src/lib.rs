@@ -23,7 +23,7 @@
 //! ## Your own structure
 //! The solver sees the catenary through [`Structure`], the linear core of a model: banded
 //! [`SymBanded`] `M` and `K`, Rayleigh coefficients, the constant load, the tension-only
-//! members ([`TensionOnly`]), the contact wire's [`ContactPoint`] at `x`, the extent. The
+//! members ([`TensionOnly`]), the contact wire's [`StructurePoint`] at `x`, the extent. The
 //! static states are derived from these ([`Simulation::static_state`]); the requirements
 //! are on the trait. `examples/taut_string.rs` implements it for a taut string with this
 //! crate's types only. A new structure can be checked against
@@ -92,4 +92,4 @@ pub use solver::{
     check_run_steps, l2_cache_bytes, lane_width_for_cache, Run, RunSpec, Simulation, StepOutcome,
     Stepper, LANES, LANE_WIDTHS, MAX_RUN_STEPS,
 };
-pub use structure::{ContactPoint, Structure, StructureVariant, TensionOnly, MAX_POINT_DOFS};
+pub use structure::{Structure, StructurePoint, StructureVariant, TensionOnly, MAX_POINT_DOFS};

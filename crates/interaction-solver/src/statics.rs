@@ -9,7 +9,7 @@
 use panhead_ocl_model::banded::{BandedCholesky, SymBanded};
 
 use crate::error::SolverError;
-use crate::structure::{ContactPoint, Structure, TensionOnly};
+use crate::structure::{Structure, StructurePoint, TensionOnly};
 
 /// Active-set iterations allowed in one static solve.
 const MAX_ITERATIONS: usize = 100;
@@ -148,7 +148,7 @@ impl Statics {
 pub(crate) fn checked_point(
     structure: &dyn Structure,
     x: f64,
-) -> Result<ContactPoint, SolverError> {
+) -> Result<StructurePoint, SolverError> {
     let p = structure.contact_point(x)?;
     let n = structure.dofs();
     match p.dofs().iter().find(|&&d| d >= n) {

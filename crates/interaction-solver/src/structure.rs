@@ -1,7 +1,7 @@
 //! What the solver needs of a structure: the narrow interface to the catenary.
 //!
 //! An outside model implements [`Structure`] with this crate's vocabulary only
-//! ([`SymBanded`], [`ContactPoint`], [`TensionOnly`]); the static
+//! ([`SymBanded`], [`StructurePoint`], [`TensionOnly`]); the static
 //! problems (rest state, state under contact forces, operating height) are derived by the
 //! solver from what the trait gives ([`crate::Simulation::static_state`]).
 
@@ -32,7 +32,7 @@ impl TensionOnly {
     }
 }
 
-/// The most DoFs a [`ContactPoint`] may combine.
+/// The most DoFs a [`StructurePoint`] may combine.
 pub const MAX_POINT_DOFS: usize = 8;
 
 /// Where the contact wire lies at a point: `w(x) = Σ weights[i]·q[dofs[i]]`, and where a
@@ -40,13 +40,13 @@ pub const MAX_POINT_DOFS: usize = 8;
 /// inline so that the solver's steps never allocate for them: two for a linear element,
 /// four for a Hermite beam.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ContactPoint {
+pub struct StructurePoint {
     dofs: [usize; MAX_POINT_DOFS],
     weights: [f64; MAX_POINT_DOFS],
     len: usize,
 }
 
-impl ContactPoint {
+impl StructurePoint {
     /// A point from its `(dof, weight)` terms; an error for none, more than
     /// [`MAX_POINT_DOFS`], or a weight that is not finite.
     pub fn new(terms: &[(usize, f64)]) -> Result<Self, SolverError> {
@@ -117,7 +117,7 @@ impl ContactPoint {
     }
 }
 
-impl From<WirePoint> for ContactPoint {
+impl From<WirePoint> for StructurePoint {
     fn from(p: WirePoint) -> Self {
         Self::filled(p.dofs.into_iter().zip(p.weights))
     }
@@ -159,7 +159,7 @@ pub trait Structure {
     /// The tension-only elements.
     fn tension_only(&self) -> Vec<TensionOnly>;
     /// Contact wire point at `x` (m): DoFs and weights.
-    fn contact_point(&self, x: f64) -> Result<ContactPoint, SolverError>;
+    fn contact_point(&self, x: f64) -> Result<StructurePoint, SolverError>;
     /// Start and end of the line (m).
     fn extent(&self) -> (f64, f64);
     /// Positions (m) and DoFs of the points whose uplift is recorded (e.g. the steady
@@ -208,7 +208,7 @@ impl Structure for Catenary {
             })
             .collect()
     }
-    fn contact_point(&self, x: f64) -> Result<ContactPoint, SolverError> {
+    fn contact_point(&self, x: f64) -> Result<StructurePoint, SolverError> {
         Ok(self.cw_point(x)?.into())
     }
     fn extent(&self) -> (f64, f64) {
@@ -331,7 +331,7 @@ impl Structure for Varied<'_> {
     fn tension_only(&self) -> Vec<TensionOnly> {
         self.members.clone()
     }
-    fn contact_point(&self, x: f64) -> Result<ContactPoint, SolverError> {
+    fn contact_point(&self, x: f64) -> Result<StructurePoint, SolverError> {
         self.base.contact_point(x)
     }
     fn extent(&self) -> (f64, f64) {

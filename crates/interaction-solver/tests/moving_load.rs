@@ -5,8 +5,8 @@ mod example;
 
 use example::TautString;
 use panhead_interaction_solver::{
-    ContactPoint, IntegrationParameters, LineGeometry, PantographRun, Simulation, SolverError,
-    SpeedProfile, Structure, SymBanded, TensionOnly,
+    IntegrationParameters, LineGeometry, PantographRun, Simulation, SolverError, SpeedProfile,
+    Structure, StructurePoint, SymBanded, TensionOnly,
 };
 use panhead_pantograph::{LumpedConfig, LumpedPantograph};
 
@@ -130,9 +130,9 @@ impl Structure for Broken {
             _ => Vec::new(),
         }
     }
-    fn contact_point(&self, x: f64) -> Result<ContactPoint, SolverError> {
+    fn contact_point(&self, x: f64) -> Result<StructurePoint, SolverError> {
         match self.flaw {
-            "point dof" => ContactPoint::new(&[(10_000, 1.0)]),
+            "point dof" => StructurePoint::new(&[(10_000, 1.0)]),
             _ => self.string.contact_point(x),
         }
     }
@@ -176,13 +176,13 @@ fn an_outside_models_flaws_are_named() {
 
 #[test]
 fn contact_points_take_one_to_eight_finite_terms() {
-    let p = ContactPoint::new(&[(3, 0.25), (4, 0.75)]).unwrap();
+    let p = StructurePoint::new(&[(3, 0.25), (4, 0.75)]).unwrap();
     assert_eq!(p.dofs(), &[3, 4]);
     assert_eq!(p.value(&[0.0, 0.0, 0.0, 2.0, 4.0]), 3.5);
     let mut f = vec![0.0; 5];
     p.add_force(8.0, &mut f);
     assert_eq!(f, [0.0, 0.0, 0.0, 2.0, 6.0]);
-    assert!(ContactPoint::new(&[]).is_err());
-    assert!(ContactPoint::new(&[(0, 1.0); 9]).is_err());
-    assert!(ContactPoint::new(&[(0, f64::NAN)]).is_err());
+    assert!(StructurePoint::new(&[]).is_err());
+    assert!(StructurePoint::new(&[(0, 1.0); 9]).is_err());
+    assert!(StructurePoint::new(&[(0, f64::NAN)]).is_err());
 }

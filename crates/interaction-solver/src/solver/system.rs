@@ -9,7 +9,7 @@ use super::pantograph::PantoState;
 use super::Simulation;
 use crate::error::SolverError;
 use crate::output::SlackEvent;
-use crate::structure::ContactPoint;
+use crate::structure::StructurePoint;
 
 /// A source of a nonlinear force in the small system.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,7 +26,7 @@ pub(super) struct ContactNow {
     /// The pantograph it belongs to.
     pub panto: usize,
     /// The contact wire's point there.
-    pub point: ContactPoint,
+    pub point: StructurePoint,
     /// Pantograph row `N_p(y)`.
     pub np: DVector<f64>,
     /// `K_int,p⁻¹·N_pᵀ`: the pantograph's response to a unit contact force.
@@ -80,10 +80,12 @@ impl SmallSystem {
 
 impl Simulation<'_> {
     /// The DoFs and weights of a source's load (or of the quantity observed there).
-    fn points(&self, src: Source, contacts: &[ContactNow]) -> ContactPoint {
+    fn points(&self, src: Source, contacts: &[ContactNow]) -> StructurePoint {
         match src {
             Source::Contact(c) => contacts[c].point,
-            Source::Dropper(d) => ContactPoint::pair(self.droppers[d].top, self.droppers[d].bottom),
+            Source::Dropper(d) => {
+                StructurePoint::pair(self.droppers[d].top, self.droppers[d].bottom)
+            }
         }
     }
 
