@@ -28,6 +28,36 @@ pub struct Violation {
     pub allowed: String,
 }
 
+/// `impl From<Violation> for E` where `E` has a variant `InvalidParameter { field: String,
+/// value: f64, allowed: String }`: each crate's error takes a violation in one line.
+///
+/// ```
+/// #[derive(Debug)]
+/// enum MyError {
+///     InvalidParameter { field: String, value: f64, allowed: String },
+/// }
+/// panhead_check::from_violation!(MyError);
+///
+/// fn check(v: f64) -> Result<(), MyError> {
+///     Ok(panhead_check::min("v", v, 0.0, false)?)
+/// }
+/// assert!(matches!(check(-1.0), Err(MyError::InvalidParameter { .. })));
+/// ```
+#[macro_export]
+macro_rules! from_violation {
+    ($error:ident) => {
+        impl From<$crate::Violation> for $error {
+            fn from(v: $crate::Violation) -> Self {
+                $error::InvalidParameter {
+                    field: v.field,
+                    value: v.value,
+                    allowed: v.allowed,
+                }
+            }
+        }
+    };
+}
+
 /// Passes when `ok` holds and `value` is finite; else the violation with `allowed` as the
 /// words for what is allowed.
 pub fn holds(field: &str, value: f64, ok: bool, allowed: &str) -> Result<(), Violation> {

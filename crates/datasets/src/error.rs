@@ -90,12 +90,4 @@ pub(crate) fn check(field: &str, value: f64, ok: bool, allowed: &str) -> Result<
     Ok(panhead_check::holds(field, value, ok, allowed)?)
 }
 
-impl From<panhead_check::Violation> for DatasetError {
-    fn from(v: panhead_check::Violation) -> Self {
-        DatasetError::InvalidParameter {
-            field: v.field,
-            value: v.value,
-            allowed: v.allowed,
-        }
-    }
-}
+panhead_check::from_violation!(DatasetError);

@@ -64,12 +64,4 @@ pub enum OclError {
     Design(String),
 }
 
-impl From<panhead_check::Violation> for OclError {
-    fn from(v: panhead_check::Violation) -> Self {
-        OclError::InvalidParameter {
-            field: v.field,
-            value: v.value,
-            allowed: v.allowed,
-        }
-    }
-}
+panhead_check::from_violation!(OclError);

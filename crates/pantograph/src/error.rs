@@ -50,12 +50,4 @@ pub(crate) fn check_min(
     Ok(panhead_check::min(field, value, lo, inclusive)?)
 }
 
-impl From<panhead_check::Violation> for PantographError {
-    fn from(v: panhead_check::Violation) -> Self {
-        PantographError::InvalidParameter {
-            field: v.field,
-            value: v.value,
-            allowed: v.allowed,
-        }
-    }
-}
+panhead_check::from_violation!(PantographError);

@@ -70,15 +70,7 @@ pub(crate) fn check_min(
     Ok(panhead_check::min(field, value, lo, inclusive)?)
 }
 
-impl From<panhead_check::Violation> for WaveletError {
-    fn from(v: panhead_check::Violation) -> Self {
-        WaveletError::InvalidParameter {
-            field: v.field,
-            value: v.value,
-            allowed: v.allowed,
-        }
-    }
-}
+panhead_check::from_violation!(WaveletError);
 
 pub(crate) fn check_finite(field: &str, x: &[f64]) -> Result<(), WaveletError> {
     match panhead_check::first_non_finite(x) {
