@@ -20,6 +20,9 @@ pub enum DatasetError {
     /// The wavelet stage rejected its input.
     #[error(transparent)]
     Wavelet(#[from] panhead_wavelet::WaveletError),
+    /// The sensor model rejected its input.
+    #[error(transparent)]
+    Sensor(#[from] panhead_sensor::SensorError),
     /// The features stage rejected its input.
     #[error(transparent)]
     Features(#[from] panhead_features::FeatureError),

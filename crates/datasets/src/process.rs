@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::DatasetError;
 use crate::recording::Recording;
+use panhead_sensor::{Acquisition, SensorModel};
 
 /// The signal processing: SAWP over [`DEFAULT_BAND`] (the paper's rule on this
 /// project's strip; the paper's own numbers are 5–50 Hz), the paper's 5 m windows at 75 %
@@ -94,6 +95,11 @@ pub fn interference_band(
     band.validate()?;
     Ok(band)
 }
+
+/// The first stream of a simulation's seed that its sensors draw from (the installation
+/// and the scenario's draws take 0–18): strip `s`'s right sensor takes
+/// `SENSOR_STREAM + 2s`, its left the next.
+pub const SENSOR_STREAM: u64 = 32;
 
 /// The strips of the flexible-strip pantograph, in the paper's order (Table 3: leading
 /// first).
@@ -216,6 +222,46 @@ impl Processor {
             });
         }
         self.process_strips(out.dt, &strips, section)
+    }
+
+    /// [`Processor::process`] of the signals as `sensors` record them: each strip's right
+    /// and left sensor with its own errors under `seed` (strip `s`'s right sensor is
+    /// sensor [`SENSOR_STREAM`]` + 2s`, its left the next), the positions read at the
+    /// recorder's ticks. The ideal model gives [`Processor::process`]'s result bit for bit.
+    pub fn process_recorded(
+        &mut self,
+        out: &RunOutput,
+        pantograph: usize,
+        section: (f64, f64),
+        sensors: &SensorModel,
+        seed: u64,
+    ) -> Result<RunWindows, DatasetError> {
+        if sensors.is_ideal() {
+            return self.process(out, pantograph, section);
+        }
+        let acq = Acquisition::new(sensors, out.dt)?;
+        let mut recorded = Vec::with_capacity(STRIPS.len());
+        for (s, name) in STRIPS.into_iter().enumerate() {
+            let right = sensor(out, pantograph, &format!("{name}_right"))?;
+            let left = sensor(out, pantograph, &format!("{name}_left"))?;
+            let id = SENSOR_STREAM + 2 * s as u64;
+            recorded.push((
+                name,
+                acq.resample(&right.x),
+                acq.record(&right.acceleration, seed, id)?,
+                acq.record(&left.acceleration, seed, id + 1)?,
+            ));
+        }
+        let strips: Vec<StripInput<'_>> = recorded
+            .iter()
+            .map(|(name, x, right, left)| StripInput {
+                name,
+                x,
+                right,
+                left,
+            })
+            .collect();
+        self.process_strips(acq.output_dt(), &strips, section)
     }
 
     /// The same for a recording, over each of `sections` (m): SAWP once over the whole

@@ -12,6 +12,7 @@
 
 use panhead_interaction_solver::SpeedProfile;
 use panhead_ocl_model::{InstallationConfig, InstallationSample, LineCounts, SteadyArmOffset};
+use panhead_sensor::{Acquisition, SensorModel};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -172,6 +173,10 @@ pub struct Scenario {
     pub faulty_threshold: f64,
     /// The line, pantograph, integration and processing (the paper's by default).
     pub setup: StudySetup,
+    /// The strips' accelerometers and recorder (`[sensors]`; the paper's ideal signals by
+    /// default, left out of files then, so manifests keep their bytes).
+    #[serde(skip_serializing_if = "SensorModel::is_ideal")]
+    pub sensors: SensorModel,
 }
 
 impl Default for Scenario {
@@ -188,6 +193,7 @@ impl Default for Scenario {
             disturbance_std: 0.02,
             faulty_threshold: 0.05,
             setup: StudySetup::default(),
+            sensors: SensorModel::default(),
         }
     }
 }
@@ -274,7 +280,10 @@ impl Scenario {
         check("disturbance_std", s, s >= 0.0, "finite and ≥ 0 m")?;
         let t = self.faulty_threshold;
         check("faulty_threshold", t, t > 0.0, "finite and > 0 m")?;
-        self.setup.validate()
+        self.setup.validate()?;
+        // The recorder's rate against the simulation's, before any work.
+        Acquisition::new(&self.sensors, self.setup.integration.dt)?;
+        Ok(())
     }
 }
 
@@ -328,6 +337,9 @@ pub struct SimulationDraw {
     pub conditions: Conditions,
     /// Mast heights, dropper lengths, steady-arm lateral offsets and wear.
     pub installation: InstallationSample,
+    /// The sensors that record the run (their errors are drawn from the run's seed,
+    /// streams [`crate::process::SENSOR_STREAM`] on).
+    pub sensors: SensorModel,
 }
 
 fn stream(seed: u64, id: u64) -> ChaCha8Rng {
@@ -340,6 +352,7 @@ fn stream(seed: u64, id: u64) -> ChaCha8Rng {
 const SPEED_STREAM: u64 = 16;
 const STAGGER_STREAM: u64 = 17;
 const DISTURB_STREAM: u64 = 18;
+// The sensors draw from streams 32 on (`process::SENSOR_STREAM`).
 
 impl Scenario {
     /// Draws simulation `index` of a dataset at nominal speed `speed_kmh` on a line with
@@ -403,6 +416,7 @@ impl Scenario {
                 disturbed,
             },
             installation,
+            sensors: self.sensors,
         })
     }
 }

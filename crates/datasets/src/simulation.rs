@@ -9,6 +9,7 @@ use panhead_features::{
 use panhead_interaction_solver::{PantographRun, Run, RunOutput, SpeedProfile, StructureVariant};
 use panhead_ocl_model::{StaggerConfig, StaggerGeometry};
 use panhead_pantograph::FlexiblePantograph;
+use panhead_sensor::SensorModel;
 use serde::{Deserialize, Serialize};
 
 use crate::error::check;
@@ -313,7 +314,13 @@ pub(crate) fn process(
     let c = &run.draw.conditions;
     let stagger = &run.stagger;
     let t0 = std::time::Instant::now();
-    let windows = Processor::new(setup.processing)?.process(&out, 0, line.section())?;
+    let windows = Processor::new(setup.processing)?.process_recorded(
+        &out,
+        0,
+        line.section(),
+        &run.draw.sensors,
+        c.seed,
+    )?;
     let features = table3_of(&windows, setup)?;
     let (from, to) = (windows.centre[0], windows.centre[windows.centre.len() - 1]);
     let supports: Vec<usize> = (1..line.supports().len() - 1)
@@ -412,6 +419,9 @@ pub struct RunConfig {
     pub faulty_threshold: f64,
     /// The line, pantograph, integration and processing.
     pub setup: StudySetup,
+    /// The strips' accelerometers and recorder (`[sensors]`; ideal by default).
+    #[serde(skip_serializing_if = "SensorModel::is_ideal")]
+    pub sensors: SensorModel,
 }
 
 impl Default for RunConfig {
@@ -426,6 +436,7 @@ impl Default for RunConfig {
             disturbed: Vec::new(),
             faulty_threshold: 0.05,
             setup: StudySetup::default(),
+            sensors: SensorModel::default(),
         }
     }
 }
@@ -461,6 +472,7 @@ impl RunConfig {
             self.faulty_threshold > 0.0,
             "finite and > 0 m",
         )?;
+        panhead_sensor::Acquisition::new(&self.sensors, self.setup.integration.dt)?;
         let counts = self.setup.counts()?;
         let installation = panhead_ocl_model::InstallationSample::draw(
             &self.installation,
@@ -479,6 +491,7 @@ impl RunConfig {
                 disturbed: self.disturbed.clone(),
             },
             installation,
+            sensors: self.sensors,
         })
     }
 }

@@ -127,8 +127,13 @@ impl Acquisition {
             out.push(v);
         }
         if let Some(range) = m.range_m_s2 {
-            if clipped == n {
-                return Err(SensorError::AllClipped { sensor, range });
+            if 2 * clipped >= n {
+                return Err(SensorError::Clipped {
+                    sensor,
+                    range,
+                    clipped,
+                    samples: n,
+                });
             }
         }
         Ok(out)

@@ -25,13 +25,18 @@ pub enum SensorError {
     /// The signal is too short to record (fewer than two samples).
     #[error("a signal of {0} samples is too short to record (at least 2)")]
     TooShort(usize),
-    /// Every recorded sample sits on the full-scale rails: the signal carries nothing.
-    #[error("every sample of sensor {sensor} clips at ±{range} m/s² (`sensors.range_m_s2`): raise the range")]
-    AllClipped {
+    /// Half or more of the recorded samples sit on the full-scale rails: the range is
+    /// far too small for the signal.
+    #[error("{clipped} of {samples} samples of sensor {sensor} clip at ±{range} m/s² (`sensors.range_m_s2`): at most half may; raise the range")]
+    Clipped {
         /// The sensor's index.
         sensor: u64,
         /// The full-scale range (m/s²).
         range: f64,
+        /// Samples clipped.
+        clipped: usize,
+        /// Samples recorded.
+        samples: usize,
     },
 }
 

@@ -18,7 +18,8 @@
 //! at `anti_alias_cutoff · sampling_hz / 2`, designed at the source rate by the bilinear
 //! transform as `scipy.signal.butter` does, run from rest), read at the recorder's ticks
 //! `t_k = k / sampling_hz` (linear between source samples), plus white noise of
-//! `noise_rms`, clipped to ±`range_m_s2`, quantized to `bits` over that full scale.
+//! `noise_rms`, clipped to ±`range_m_s2`, quantized to `bits` over that full scale. A
+//! range that clips half the samples or more is an error ([`SensorError::Clipped`]).
 //! The filter is causal, as an analog anti-alias filter is: it delays every sensor alike.
 //!
 //! ```

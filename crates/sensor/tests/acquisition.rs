@@ -136,14 +136,23 @@ fn clipping_and_quantization_follow_the_adc() {
         assert!((v - want).abs() <= step / 2.0 + 1e-12 || (*x >= 10.0 - step / 2.0 && *v == 10.0 - step));
         assert!((v / step - (v / step).round()).abs() < 1e-9);
     }
-    // A range every sample exceeds leaves nothing to read.
+    // A range that half the samples exceed or more is far too small.
     let m = SensorModel {
         range_m_s2: Some(1.0),
         ..SensorModel::default()
     };
     let acq = Acquisition::new(&m, 1e-3).unwrap();
-    match acq.record(&[5.0; 100], 0, 3) {
-        Err(SensorError::AllClipped { sensor: 3, .. }) => {}
+    let mut a = vec![5.0; 50];
+    a.extend([0.5; 51]);
+    assert!(acq.record(&a, 0, 3).is_ok());
+    a[50] = 5.0;
+    match acq.record(&a, 0, 3) {
+        Err(SensorError::Clipped {
+            sensor: 3,
+            clipped: 51,
+            samples: 101,
+            ..
+        }) => {}
         other => panic!("{other:?}"),
     }
 }

@@ -1,0 +1,102 @@
+//! Runs recorded through a sensor model (`[sensors]`): a right/left gain error is the
+//! constant `Rt_stag` offset `2·log10(g_right/g_left)` it must be (SAWP is quadratic in the
+//! signal), a realistic recorder keeps the window grid and is deterministic, and the
+//! model's fields are checked when the scenario is read.
+
+use panhead_datasets::process::SENSOR_STREAM;
+use panhead_datasets::{simulate, DatasetError, Scenario, SimulationResult};
+use panhead_sensor::SensorModel;
+
+fn short_sc1() -> Scenario {
+    let mut s = Scenario::preset("sc1").unwrap();
+    s.setup.line.catenary.geometry.spans = 6;
+    s
+}
+
+fn run(s: &Scenario) -> SimulationResult {
+    let draw = s.draw(5, 300.0, 2, s.setup.counts().unwrap()).unwrap();
+    simulate(&s.setup, &draw, s.faulty_threshold, false).unwrap()
+}
+
+#[test]
+fn a_gain_error_is_a_constant_rt_offset() {
+    let clean = short_sc1();
+    let mut gained = clean.clone();
+    gained.sensors = SensorModel {
+        gain_error: 0.1,
+        ..SensorModel::default()
+    };
+    let (a, b) = (run(&clean), run(&gained));
+    let seed = gained
+        .draw(5, 300.0, 2, gained.setup.counts().unwrap())
+        .unwrap()
+        .conditions
+        .seed;
+    assert_eq!(a.windows.centre, b.windows.centre);
+    for s in 0..2 {
+        let g = |id| gained.sensors.draw(seed, id).0.gain;
+        let (gr, gl) = (g(SENSOR_STREAM + 2 * s as u64), g(SENSOR_STREAM + 2 * s as u64 + 1));
+        assert!(gr != gl);
+        let offset = 2.0 * (gr / gl).log10();
+        for (x, y) in a.windows.strips[s].rt.iter().zip(&b.windows.strips[s].rt) {
+            assert!((y - x - offset).abs() < 1e-9, "strip {s}: {} vs {offset}", y - x);
+        }
+    }
+}
+
+#[test]
+fn a_realistic_recorder_keeps_the_grid_and_its_draws() {
+    let clean = short_sc1();
+    let mut real = clean.clone();
+    real.sensors = SensorModel {
+        noise_rms: 0.1,
+        sampling_hz: Some(2000.0),
+        range_m_s2: Some(500.0),
+        bits: Some(16),
+        ..SensorModel::default()
+    };
+    let (a, b) = (run(&clean), run(&real));
+    assert_eq!(a.windows.centre, b.windows.centre);
+    // The band (10–35 Hz) lies far below the recorder's filter (800 Hz): what changes
+    // Rt_stag is the noise, whose power spreads over 1 kHz, against the strip's signal.
+    let worst = a.windows.strips[0]
+        .rt
+        .iter()
+        .zip(&b.windows.strips[0].rt)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    println!("largest |ΔRt_stag| on the leading strip: {worst:.2e}");
+    assert!(worst > 0.0 && worst < 0.05, "{worst}");
+    let again = run(&real);
+    assert_eq!(b.table3, again.table3);
+    assert_eq!(b.windows.strips[1].rt, again.windows.strips[1].rt);
+}
+
+#[test]
+fn sensors_are_checked_with_the_scenario() {
+    let ok = Scenario::from_toml_str(
+        "name = \"real\"\n[sensors]\nnoise_rms = 0.1\nsampling_hz = 2000\nrange_m_s2 = 500\nbits = 16\n",
+    )
+    .unwrap();
+    assert_eq!(ok.sensors.sampling_hz, Some(2000.0));
+    // Ideal sensors stay out of a scenario's serialised form (manifests keep their bytes).
+    assert!(!serde_json::to_string(&Scenario::default())
+        .unwrap()
+        .contains("sensors"));
+    assert!(serde_json::to_string(&ok).unwrap().contains("sensors"));
+    for (text, field) in [
+        ("[sensors]\nnoise_rms = -1", "sensors.noise_rms"),
+        // The simulation samples at 4 kHz (integration.dt = 0.25 ms).
+        ("[sensors]\nsampling_hz = 5000", "sensors.sampling_hz"),
+        ("[sensors]\nrange_m_s2 = 500\nbits = 40", "sensors.bits"),
+        ("[sensors]\ngain_error = 1", "sensors.gain_error"),
+    ] {
+        match Scenario::from_toml_str(text) {
+            Err(DatasetError::Sensor(panhead_sensor::SensorError::InvalidParameter {
+                field: f,
+                ..
+            })) => assert_eq!(f, field, "{text}"),
+            other => panic!("{text}: {other:?}"),
+        }
+    }
+}
