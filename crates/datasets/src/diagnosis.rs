@@ -93,6 +93,8 @@ pub struct RecordingSection {
     /// How `Rt_stag` reads as a lateral position (the setup's
     /// `deviation_saturation_m`).
     pub saturation: Option<[f64; 2]>,
+    /// Whether the reading fits an offset (the setup's `deviation_offset`).
+    pub offset: bool,
 }
 
 impl RecordingSection {
@@ -115,6 +117,7 @@ impl RecordingSection {
             st_ct,
             &nominal,
             self.saturation,
+            self.offset,
         )
     }
 }
@@ -170,6 +173,7 @@ pub fn recording_sections(
                 table3,
                 arms,
                 saturation: setup.deviation_saturation_m,
+                offset: setup.deviation_offset,
             })
         })
         .collect()

@@ -42,6 +42,12 @@ pub struct StudySetup {
     /// passes the thresholds (the paper's rule). Default `true`; files written before it
     /// existed read as `false` ([`StudySetup::legacy_json`]).
     pub detection_one_per_span: bool,
+    /// Table 4's reading of `Rt_stag` fits each run's constant offset beside its gain
+    /// (`rt = g·f(y) + c`, [`panhead_features::table4_deviation_calibrated`]): what a
+    /// right/left gain error of a strip's sensors does to `Rt_stag`. Default `false` (the
+    /// reading through the origin, today's rows); left out of files when `false`.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub deviation_offset: bool,
 }
 
 /// The default `deviation_saturation_m`: `y₀` of `rt = g·artanh(y/y₀)` fitted (least
@@ -63,6 +69,7 @@ impl Default for StudySetup {
             detection_width: 10.0,
             deviation_saturation_m: Some(DEFAULT_SATURATION),
             detection_one_per_span: true,
+            deviation_offset: false,
         }
     }
 }

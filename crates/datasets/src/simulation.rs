@@ -3,7 +3,7 @@
 //! Table 4 rows with their labels.
 
 use panhead_features::{
-    detect_steady_arms, table3, table4, table4_deviation, table4_deviation_names, table4_names,
+    detect_steady_arms, table3, table4, table4_deviation_calibrated, table4_deviation_names, table4_names,
     Extremum, SteadyArm, Table3Config,
 };
 use panhead_interaction_solver::{PantographRun, Run, RunOutput, SpeedProfile, StructureVariant};
@@ -114,7 +114,8 @@ pub fn detect_arms(
 /// Table 4's rows ([`table4_feature_names`]) at the arms `hits`, for a stagger of
 /// amplitude `st_amp` and centre `st_ct` (m), each arm's nominal lateral position
 /// `nominal` (m), and the reading of `Rt_stag` as a lateral position `saturation`
-/// ([`panhead_features::table4_deviation`]).
+/// ([`panhead_features::table4_deviation`]), with a fitted offset when `offset`
+/// ([`panhead_features::table4_deviation_calibrated`]).
 pub fn table4_rows(
     windows: &RunWindows,
     hits: &[SteadyArm],
@@ -122,6 +123,7 @@ pub fn table4_rows(
     st_ct: f64,
     nominal: &[f64],
     saturation: Option<[f64; 2]>,
+    offset: bool,
 ) -> Result<Vec<Vec<f64>>, DatasetError> {
     let strips = [&windows.strips[0].windows, &windows.strips[1].windows];
     let mut rows = table4(strips, hits, st_amp, st_ct)?;
@@ -129,7 +131,12 @@ pub fn table4_rows(
     let rt: [Vec<f64>; 2] = [0, 1].map(|s| rows.iter().map(|r| r[s]).collect());
     for (row, extra) in rows
         .iter_mut()
-        .zip(table4_deviation([&rt[0], &rt[1]], nominal, saturation))
+        .zip(table4_deviation_calibrated(
+            [&rt[0], &rt[1]],
+            nominal,
+            saturation,
+            offset,
+        ))
     {
         row.extend(extra);
     }
@@ -375,6 +382,7 @@ pub(crate) fn process(
         c.st_ct,
         &nominal,
         setup.deviation_saturation_m,
+        setup.deviation_offset,
     )?;
     let table4 = matched
         .iter()

@@ -259,6 +259,23 @@ pub fn table4_deviation(
     nominal: &[f64],
     saturation: Option<[f64; 2]>,
 ) -> Vec<[f64; 3]> {
+    table4_deviation_calibrated(rt, nominal, saturation, false)
+}
+
+/// [`table4_deviation`], and with `offset` each strip's reading `rt = g·f(y) + c` with an
+/// offset `c` fitted per run beside the gain: a right/left gain error of the strip's
+/// sensors (`g_r`, `g_l`) scales their SAWP by `g²` and so adds `c = 2·log10(g_r/g_l)` to
+/// every `Rt_stag` of the run. The fit alternates `g` = median of `(rt − c)/f(nominal)` and
+/// `c` = median of `rt − g·f(nominal)` over the arms at least 2 cm off centre, from
+/// `c = 0`, until both settle (at most 50 rounds); it needs at least two such arms on each
+/// side of the centre (else `c = 0`, [`table4_deviation`]'s rule), since on one side alone
+/// an offset cannot be told from a gain.
+pub fn table4_deviation_calibrated(
+    rt: [&[f64]; 2],
+    nominal: &[f64],
+    saturation: Option<[f64; 2]>,
+    offset: bool,
+) -> Vec<[f64; 3]> {
     // The shape of Rt_stag against the lateral position, and its inverse.
     let shape = |s: usize, y: f64| match saturation {
         Some(y0) => (y / y0[s]).clamp(-MAX_TANH, MAX_TANH).atanh(),
@@ -298,10 +315,37 @@ pub fn table4_deviation(
             .sum::<f64>()
             / nn
     };
-    let g = [gain(0), gain(1)];
+    let fitted = |s: usize| -> (f64, f64) {
+        let points: Vec<(f64, f64)> = rt[s]
+            .iter()
+            .zip(nominal)
+            .filter(|(_, n)| n.abs() >= GAIN_MIN_NOMINAL)
+            .map(|(v, n)| (shape(s, *n), *v))
+            .collect();
+        let sides = [
+            points.iter().filter(|p| p.0 > 0.0).count(),
+            points.iter().filter(|p| p.0 < 0.0).count(),
+        ];
+        if !offset || sides[0] < 2 || sides[1] < 2 {
+            return (gain(s), 0.0);
+        }
+        let (mut g, mut c) = (f64::NAN, 0.0);
+        for _ in 0..50 {
+            let g_new = median(points.iter().map(|(f, v)| (v - c) / f).collect());
+            let c_new = median(points.iter().map(|(f, v)| v - g_new * f).collect());
+            let settled = (g_new - g).abs() <= 1e-12 * g_new.abs() && (c_new - c).abs() <= 1e-12;
+            (g, c) = (g_new, c_new);
+            if settled {
+                break;
+            }
+        }
+        (g, c)
+    };
+    let fits = [fitted(0), fitted(1)];
     let dev = |s: usize, i: usize| {
-        if g[s] > 0.0 && g[s].is_finite() {
-            inverse(s, rt[s][i] / g[s]) - nominal[i]
+        let (g, c) = fits[s];
+        if g > 0.0 && g.is_finite() {
+            inverse(s, (rt[s][i] - c) / g) - nominal[i]
         } else {
             0.0
         }
@@ -309,6 +353,17 @@ pub fn table4_deviation(
     (0..nominal.len())
         .map(|i| [nominal[i], dev(0, i), dev(1, i)])
         .collect()
+}
+
+/// The median of `v` (the mean of the middle two for an even count).
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let m = v.len() / 2;
+    if v.len() % 2 == 1 {
+        v[m]
+    } else {
+        0.5 * (v[m - 1] + v[m])
+    }
 }
 
 /// Fits `rt = g·artanh(y/y₀)` to points `(y, rt)` by least squares: `g` in closed form
@@ -406,6 +461,41 @@ pub fn table4(
 #[cfg(test)]
 mod deviation_tests {
     use super::*;
+
+    #[test]
+    fn a_sensor_gain_offset_is_fitted_out() {
+        // rt = g·artanh(y/y₀) + c with c = 2·log10(1.1/0.9) (a ±10 % right/left gain
+        // error); two of eight arms displaced. The medians see six exact arms, so the fit
+        // recovers g and c and every deviation exactly.
+        let y0: [f64; 2] = [0.46, 0.386];
+        let nominal: [f64; 8] = [0.25, -0.15, 0.25, -0.15, 0.25, -0.15, 0.25, -0.15];
+        let dev = [0.0, 0.07, 0.0, 0.0, -0.06, 0.0, 0.0, 0.0];
+        let c = 2.0 * (1.1f64 / 0.9).log10();
+        let rt: [Vec<f64>; 2] = [0, 1].map(|s| {
+            nominal
+                .iter()
+                .zip(&dev)
+                .map(|(n, d)| 3.0 * ((n + d) / y0[s]).atanh() + c)
+                .collect()
+        });
+        let fitted = table4_deviation_calibrated([&rt[0], &rt[1]], &nominal, Some(y0), true);
+        for (row, d) in fitted.iter().zip(&dev) {
+            assert!((row[1] - d).abs() < 1e-12 && (row[2] - d).abs() < 1e-12, "{row:?}");
+        }
+        // Without the offset the gain error reads as deviations of every arm.
+        let plain = table4_deviation([&rt[0], &rt[1]], &nominal, Some(y0));
+        let rms = (plain.iter().zip(&dev).map(|(row, d)| (row[1] - d).powi(2)).sum::<f64>()
+            / 8.0)
+            .sqrt();
+        assert!(rms > 0.01, "{rms}");
+        // Arms on one side only: an offset is not identifiable, the plain rule is kept.
+        let one_side = [0.25, 0.2, 0.25, 0.2];
+        let rt1 = [0.9, 0.7, 0.95, 0.72];
+        assert_eq!(
+            table4_deviation_calibrated([&rt1, &rt1], &one_side, Some(y0), true),
+            table4_deviation([&rt1, &rt1], &one_side, Some(y0))
+        );
+    }
 
     #[test]
     fn a_displaced_arm_stands_out_by_its_deviation() {
