@@ -403,7 +403,10 @@ const CASES: &[Case] = &[
     },
     // Sensor models (#30): each field out of range, and a range that clips the signal.
     Case {
-        files: &[("s_noise.toml", "name = \"s\"\n[sensors]\nnoise_rms = -0.5\n")],
+        files: &[(
+            "s_noise.toml",
+            "name = \"s\"\n[sensors]\nnoise_rms = -0.5\n",
+        )],
         args: &[
             "dataset",
             "generate",
@@ -420,7 +423,10 @@ const CASES: &[Case] = &[
         no_output: Some("ds_sensor0"),
     },
     Case {
-        files: &[("s_rate.toml", "name = \"s\"\n[sensors]\nsampling_hz = 5000\n")],
+        files: &[(
+            "s_rate.toml",
+            "name = \"s\"\n[sensors]\nsampling_hz = 5000\n",
+        )],
         args: &[
             "dataset",
             "generate",
@@ -437,7 +443,10 @@ const CASES: &[Case] = &[
         no_output: Some("ds_sensor1"),
     },
     Case {
-        files: &[("s_bits.toml", "name = \"s\"\n[sensors]\nrange_m_s2 = 500\nbits = 1\n")],
+        files: &[(
+            "s_bits.toml",
+            "name = \"s\"\n[sensors]\nrange_m_s2 = 500\nbits = 1\n",
+        )],
         args: &[
             "dataset",
             "generate",
@@ -454,7 +463,10 @@ const CASES: &[Case] = &[
         no_output: Some("ds_sensor2"),
     },
     Case {
-        files: &[("s_bits2.toml", "name = \"s\"\n[sensors]\nrange_m_s2 = 500\nbits = 33\n")],
+        files: &[(
+            "s_bits2.toml",
+            "name = \"s\"\n[sensors]\nrange_m_s2 = 500\nbits = 33\n",
+        )],
         args: &[
             "dataset",
             "generate",
@@ -488,7 +500,10 @@ const CASES: &[Case] = &[
         no_output: Some("ds_sensor4"),
     },
     Case {
-        files: &[("s_clip.toml", "name = \"s\"\n[sensors]\nrange_m_s2 = 1e-6\n")],
+        files: &[(
+            "s_clip.toml",
+            "name = \"s\"\n[sensors]\nrange_m_s2 = 1e-6\n",
+        )],
         args: &[
             "dataset",
             "generate",

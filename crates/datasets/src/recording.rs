@@ -552,6 +552,31 @@ impl Recording {
         Ok(())
     }
 
+    /// The recording as `sensors` would have made it, for testing a method on one: each
+    /// acceleration channel (in [`ACC_COLUMNS`] order) through its own sensor under
+    /// `seed`, channel `k` being sensor `SENSOR_STREAM + k` (the numbering of a simulated
+    /// run's sensors, [`crate::process::Processor::process_recorded`], so a simulated run
+    /// written as a recording and recorded here gives the dataset's rows); time and
+    /// position read at the recorder's ticks. The ideal model returns a copy.
+    pub fn recorded_by(
+        &self,
+        sensors: &panhead_sensor::SensorModel,
+        seed: u64,
+    ) -> Result<Self, DatasetError> {
+        let acq = panhead_sensor::Acquisition::new(sensors, self.dt)?;
+        let mut acc: [Vec<f64>; 4] = Default::default();
+        for (k, a) in acc.iter_mut().enumerate() {
+            *a = acq.record(&self.acc[k], seed, crate::process::SENSOR_STREAM + k as u64)?;
+        }
+        Ok(Self {
+            dt: acq.output_dt(),
+            t_s: acq.resample(&self.t_s),
+            x_m: acq.resample(&self.x_m),
+            acc,
+            supports_m: self.supports_m.clone(),
+        })
+    }
+
     /// Mean speed (km/h) between positions `from` and `to` (m).
     pub fn mean_speed_kmh(&self, from: f64, to: f64) -> Option<f64> {
         let i0 = self.x_m.partition_point(|&x| x < from);

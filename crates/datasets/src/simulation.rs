@@ -3,8 +3,8 @@
 //! Table 4 rows with their labels.
 
 use panhead_features::{
-    detect_steady_arms, table3, table4, table4_deviation_calibrated, table4_deviation_names, table4_names,
-    Extremum, SteadyArm, Table3Config,
+    detect_steady_arms, table3, table4, table4_deviation_calibrated, table4_deviation_names,
+    table4_names, Extremum, SteadyArm, Table3Config,
 };
 use panhead_interaction_solver::{PantographRun, Run, RunOutput, SpeedProfile, StructureVariant};
 use panhead_ocl_model::{StaggerConfig, StaggerGeometry};
@@ -129,15 +129,12 @@ pub fn table4_rows(
     let mut rows = table4(strips, hits, st_amp, st_ct)?;
     // The deviation from nominal that each strip's Rt_stag indicates.
     let rt: [Vec<f64>; 2] = [0, 1].map(|s| rows.iter().map(|r| r[s]).collect());
-    for (row, extra) in rows
-        .iter_mut()
-        .zip(table4_deviation_calibrated(
-            [&rt[0], &rt[1]],
-            nominal,
-            saturation,
-            offset,
-        ))
-    {
+    for (row, extra) in rows.iter_mut().zip(table4_deviation_calibrated(
+        [&rt[0], &rt[1]],
+        nominal,
+        saturation,
+        offset,
+    )) {
         row.extend(extra);
     }
     Ok(rows)

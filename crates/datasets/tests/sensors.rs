@@ -35,11 +35,18 @@ fn a_gain_error_is_a_constant_rt_offset() {
     assert_eq!(a.windows.centre, b.windows.centre);
     for s in 0..2 {
         let g = |id| gained.sensors.draw(seed, id).0.gain;
-        let (gr, gl) = (g(SENSOR_STREAM + 2 * s as u64), g(SENSOR_STREAM + 2 * s as u64 + 1));
+        let (gr, gl) = (
+            g(SENSOR_STREAM + 2 * s as u64),
+            g(SENSOR_STREAM + 2 * s as u64 + 1),
+        );
         assert!(gr != gl);
         let offset = 2.0 * (gr / gl).log10();
         for (x, y) in a.windows.strips[s].rt.iter().zip(&b.windows.strips[s].rt) {
-            assert!((y - x - offset).abs() < 1e-9, "strip {s}: {} vs {offset}", y - x);
+            assert!(
+                (y - x - offset).abs() < 1e-9,
+                "strip {s}: {} vs {offset}",
+                y - x
+            );
         }
     }
 }
@@ -99,4 +106,51 @@ fn sensors_are_checked_with_the_scenario() {
             other => panic!("{text}: {other:?}"),
         }
     }
+}
+
+#[test]
+fn a_recording_recorded_by_the_sensors_gives_the_datasets_rows() {
+    use panhead_datasets::output::signals_table;
+    use panhead_datasets::{recording_sections, Line, Recording, RecordingColumns, RunConfig};
+    use panhead_datasets::{simulate, SectionLayout};
+    let mut c = RunConfig::default();
+    // Not a speed whose samples fall on the window edges (see tests/recording.rs).
+    c.speed_kmh = 197.0;
+    c.seed = 11;
+    c.setup.line.catenary.geometry.spans = 5;
+    let sensors = SensorModel {
+        noise_rms: 0.1,
+        gain_error: 0.05,
+        sampling_hz: Some(2000.0),
+        ..SensorModel::default()
+    };
+    let clean = simulate(&c.setup, &c.draw().unwrap(), c.faulty_threshold, true).unwrap();
+    let mut with = c.clone();
+    with.sensors = sensors;
+    let recorded = simulate(
+        &with.setup,
+        &with.draw().unwrap(),
+        c.faulty_threshold,
+        false,
+    )
+    .unwrap();
+    let path = std::env::temp_dir().join(format!("panhead-sensors-{}.csv", std::process::id()));
+    let table = signals_table(clean.run.as_ref().unwrap(), &clean.stagger).unwrap();
+    std::fs::write(&path, table.to_csv()).unwrap();
+    let supports = Line::new(&c.setup.line).unwrap().supports().to_vec();
+    let rec = Recording::read(&path, &RecordingColumns::default(), Some(supports)).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    let degraded = rec.recorded_by(&sensors, c.seed).unwrap();
+    assert!((degraded.dt - 5e-4).abs() < 1e-12);
+    let s = recording_sections(&degraded, &c.setup, &SectionLayout::of(&c.setup.line)).unwrap();
+    let worst = s[0]
+        .table3
+        .iter()
+        .zip(&recorded.table3)
+        .map(|(a, b)| (a - b).abs() / a.abs().max(b.abs()).max(1e-300))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-9, "{worst}");
+    // And the ideal model leaves a recording as it is.
+    let same = rec.recorded_by(&SensorModel::default(), 1).unwrap();
+    assert!(same.acc == rec.acc && same.x_m == rec.x_m && same.t_s == rec.t_s);
 }

@@ -480,11 +480,18 @@ mod deviation_tests {
         });
         let fitted = table4_deviation_calibrated([&rt[0], &rt[1]], &nominal, Some(y0), true);
         for (row, d) in fitted.iter().zip(&dev) {
-            assert!((row[1] - d).abs() < 1e-12 && (row[2] - d).abs() < 1e-12, "{row:?}");
+            assert!(
+                (row[1] - d).abs() < 1e-12 && (row[2] - d).abs() < 1e-12,
+                "{row:?}"
+            );
         }
         // Without the offset the gain error reads as deviations of every arm.
         let plain = table4_deviation([&rt[0], &rt[1]], &nominal, Some(y0));
-        let rms = (plain.iter().zip(&dev).map(|(row, d)| (row[1] - d).powi(2)).sum::<f64>()
+        let rms = (plain
+            .iter()
+            .zip(&dev)
+            .map(|(row, d)| (row[1] - d).powi(2))
+            .sum::<f64>()
             / 8.0)
             .sqrt();
         assert!(rms > 0.01, "{rms}");

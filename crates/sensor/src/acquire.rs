@@ -20,8 +20,8 @@ pub struct Acquisition {
 /// Samples of the recorded signal for `n` source samples `source_dt` apart at
 /// `output_dt`: every recorder tick inside the source's span.
 fn ticks(n: usize, source_dt: f64, output_dt: f64) -> usize {
-    if n == 0 {
-        return 0;
+    if n == 0 || source_dt == output_dt {
+        return n;
     }
     // A tick that lands on the last source sample up to rounding counts.
     ((n - 1) as f64 * source_dt / output_dt * (1.0 + 1e-12)).floor() as usize + 1
@@ -69,6 +69,16 @@ impl Acquisition {
         self.output_dt
     }
 
+    /// Source samples per recorded sample: exactly 1 at the source's own rate, so that
+    /// tick `k` falls on sample `k` bit for bit.
+    fn ratio(&self) -> f64 {
+        if self.model.sampling_hz.is_none() {
+            1.0
+        } else {
+            self.output_dt / self.source_dt
+        }
+    }
+
     /// The number of recorded samples for `n` source samples.
     pub fn output_len(&self, n: usize) -> usize {
         ticks(n, self.source_dt, self.output_dt)
@@ -78,9 +88,8 @@ impl Acquisition {
     /// between source samples, with no sensor errors.
     pub fn resample(&self, x: &[f64]) -> Vec<f64> {
         let n = self.output_len(x.len());
-        (0..n)
-            .map(|k| interpolate(x, k as f64 * self.output_dt / self.source_dt))
-            .collect()
+        let ratio = self.ratio();
+        (0..n).map(|k| interpolate(x, k as f64 * ratio)).collect()
     }
 
     /// Sensor `sensor`'s recording under `seed` of the acceleration `signal` (m/s², at
@@ -105,12 +114,13 @@ impl Acquisition {
             f.filter_inplace(&mut filtered);
         }
         let n = self.output_len(signal.len());
+        let (ratio, shift) = (self.ratio(), delay_s / self.source_dt);
         let noise = Normal::new(0.0, m.noise_rms).expect("σ checked ≥ 0");
         let mut out = Vec::with_capacity(n);
         let mut clipped = 0usize;
         for k in 0..n {
             let t = k as f64 * self.output_dt;
-            let a = interpolate(&filtered, (t - delay_s) / self.source_dt);
+            let a = interpolate(&filtered, k as f64 * ratio - shift);
             let mut v = gain * a + bias + drift * t;
             if m.noise_rms > 0.0 {
                 v += noise.sample(&mut rng);

@@ -39,7 +39,10 @@ impl Butterworth {
             "cutoff_hz",
             cutoff_hz,
             cutoff_hz > 0.0 && cutoff_hz < sample_hz / 2.0,
-            &format!("in (0, {}) Hz (below the Nyquist frequency)", sample_hz / 2.0),
+            &format!(
+                "in (0, {}) Hz (below the Nyquist frequency)",
+                sample_hz / 2.0
+            ),
         )?;
         // Pre-warped analog cutoff, as the bilinear transform's s = 2·fs·(z − 1)/(z + 1)
         // maps it back onto cutoff_hz.
@@ -103,7 +106,10 @@ impl Butterworth {
         self.sections
             .iter()
             .map(|s| {
-                let (nr, ni) = (s.b[0] + s.b[1] * c1 + s.b[2] * c2, s.b[1] * s1 + s.b[2] * s2);
+                let (nr, ni) = (
+                    s.b[0] + s.b[1] * c1 + s.b[2] * c2,
+                    s.b[1] * s1 + s.b[2] * s2,
+                );
                 let (dr, di) = (1.0 + s.a[0] * c1 + s.a[1] * c2, s.a[0] * s1 + s.a[1] * s2);
                 ((nr * nr + ni * ni) / (dr * dr + di * di)).sqrt()
             })
@@ -126,7 +132,10 @@ mod tests {
                     / (std::f64::consts::PI * fc / fs).tan();
                 let want = 1.0 / (1.0 + w.powi(2 * order as i32)).sqrt();
                 let got = f.gain_at(probe, fs);
-                assert!((got - want).abs() < 1e-10, "order {order} at {probe} Hz: {got} vs {want}");
+                assert!(
+                    (got - want).abs() < 1e-10,
+                    "order {order} at {probe} Hz: {got} vs {want}"
+                );
             }
         }
     }

@@ -5,7 +5,9 @@ use panhead_sensor::{Acquisition, Butterworth, SensorError, SensorModel};
 const TAU: f64 = std::f64::consts::TAU;
 
 fn tone(n: usize, dt: f64, f: f64, amp: f64) -> Vec<f64> {
-    (0..n).map(|i| amp * (TAU * f * i as f64 * dt).sin()).collect()
+    (0..n)
+        .map(|i| amp * (TAU * f * i as f64 * dt).sin())
+        .collect()
 }
 
 fn rms(x: &[f64]) -> f64 {
@@ -102,7 +104,10 @@ fn the_recorder_filters_then_samples_at_its_rate() {
         let amp = rms(steady) * 2f64.sqrt();
         let want = filter.gain_at(f, 1e4);
         assert!(want >= lo);
-        assert!((amp - want).abs() < 0.01 * want.max(0.01), "{f} Hz: {amp} vs {want}");
+        assert!(
+            (amp - want).abs() < 0.01 * want.max(0.01),
+            "{f} Hz: {amp} vs {want}"
+        );
     }
     // Positions known exactly are read at the ticks.
     let x: Vec<f64> = (0..40_000).map(|i| 80.0 * i as f64 * dt).collect();
@@ -133,7 +138,10 @@ fn clipping_and_quantization_follow_the_adc() {
     let step = 20.0 / 256.0;
     for (v, x) in out.iter().zip(&a) {
         let want = x.clamp(-10.0, 10.0);
-        assert!((v - want).abs() <= step / 2.0 + 1e-12 || (*x >= 10.0 - step / 2.0 && *v == 10.0 - step));
+        assert!(
+            (v - want).abs() <= step / 2.0 + 1e-12
+                || (*x >= 10.0 - step / 2.0 && *v == 10.0 - step)
+        );
         assert!((v / step - (v / step).round()).abs() < 1e-9);
     }
     // A range that half the samples exceed or more is far too small.
@@ -168,7 +176,10 @@ fn bad_models_name_their_field() {
         ("time_offset_s = 2", "sensors.time_offset_s"),
         ("sampling_hz = 0", "sensors.sampling_hz"),
         ("sampling_hz = 5000", "sensors.sampling_hz"),
-        ("sampling_hz = 1000\nanti_alias_order = 0", "sensors.anti_alias_order"),
+        (
+            "sampling_hz = 1000\nanti_alias_order = 0",
+            "sensors.anti_alias_order",
+        ),
         ("anti_alias_cutoff = 1.0", "sensors.anti_alias_cutoff"),
         ("range_m_s2 = 0", "sensors.range_m_s2"),
         ("range_m_s2 = 500\nbits = 1", "sensors.bits"),
@@ -183,7 +194,10 @@ fn bad_models_name_their_field() {
         }
     }
     let acq = Acquisition::new(&SensorModel::default(), 1e-3).unwrap();
-    assert!(matches!(acq.record(&[1.0], 0, 0), Err(SensorError::TooShort(1))));
+    assert!(matches!(
+        acq.record(&[1.0], 0, 0),
+        Err(SensorError::TooShort(1))
+    ));
     assert!(matches!(
         acq.record(&[1.0, f64::NAN], 0, 0),
         Err(SensorError::NonFinite { index: 1, .. })
