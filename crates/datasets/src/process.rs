@@ -96,10 +96,7 @@ pub fn interference_band(
     Ok(band)
 }
 
-/// The first stream of a simulation's seed that its sensors draw from (the installation
-/// and the scenario's draws take 0–18): strip `s`'s right sensor takes
-/// `SENSOR_STREAM + 2s`, its left the next.
-pub const SENSOR_STREAM: u64 = 32;
+pub use crate::recording::SENSOR_STREAM;
 
 /// The strips of the flexible-strip pantograph, in the paper's order (Table 3: leading
 /// first).

@@ -337,6 +337,11 @@ fn read_npy(path: &Path, wanted: &[&str], meta: &RecordingMeta) -> Result<Column
     Ok(Columns { names, values })
 }
 
+/// The first stream of a simulation's seed that its sensors draw from (the installation
+/// and the scenario's draws take 0–18): channel `k` of [`ACC_COLUMNS`] (strip `s`'s right
+/// sensor is channel `2s`, its left the next) is sensor `SENSOR_STREAM + k`.
+pub const SENSOR_STREAM: u64 = 32;
+
 /// A checked recording: uniformly sampled, positions increasing, every value finite.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Recording {
@@ -566,7 +571,7 @@ impl Recording {
         let acq = panhead_sensor::Acquisition::new(sensors, self.dt)?;
         let mut acc: [Vec<f64>; 4] = Default::default();
         for (k, a) in acc.iter_mut().enumerate() {
-            *a = acq.record(&self.acc[k], seed, crate::process::SENSOR_STREAM + k as u64)?;
+            *a = acq.record(&self.acc[k], seed, SENSOR_STREAM + k as u64)?;
         }
         Ok(Self {
             dt: acq.output_dt(),
