@@ -3,8 +3,8 @@
 //! Table 4 rows with their labels.
 
 use panhead_features::{
-    detect_steady_arms, table3, table4, table4_deviation_calibrated, table4_deviation_names,
-    table4_names, Extremum, SteadyArm, Table3Config,
+    detect_steady_arms, match_arms, table3, table4, table4_deviation_calibrated,
+    table4_deviation_names, table4_names, Extremum, SteadyArm, Table3Config,
 };
 use panhead_interaction_solver::{PantographRun, Run, RunOutput, SpeedProfile, StructureVariant};
 use panhead_ocl_model::{StaggerConfig, StaggerGeometry};
@@ -339,24 +339,13 @@ pub(crate) fn process(
         })
         .collect();
     let found = detect_arms(&windows, setup)?;
-    // Each detection takes the nearest unmatched arm within a quarter span.
+    // Each detection takes the nearest unmatched arm within a quarter span, of any kind.
+    let arms_x: Vec<f64> = arms.iter().map(|a| a.x_m).collect();
     let quarter = line.span() / 4.0;
-    let mut taken = vec![false; arms.len()];
     let mut detected = Vec::with_capacity(found.len());
     let mut matched = Vec::new();
-    for d in &found {
-        let best = arms
-            .iter()
-            .enumerate()
-            .filter(|(i, a)| !taken[*i] && (a.x_m - d.position).abs() <= quarter)
-            .min_by(|(_, a), (_, b)| {
-                (a.x_m - d.position)
-                    .abs()
-                    .total_cmp(&(b.x_m - d.position).abs())
-            })
-            .map(|(i, _)| i);
+    for (d, best) in found.iter().zip(match_arms(&found, &arms_x, None, quarter)) {
         if let Some(i) = best {
-            taken[i] = true;
             matched.push((i, *d));
         }
         detected.push(Detection {

@@ -14,7 +14,7 @@
 //!   a detection matches an arm within a quarter span whose registration side agrees with
 //!   its kind (a peak for the right); unmatched arms are missed, unmatched detections false.
 
-use panhead_features::{detect_steady_arms, fit_saturation, DetectionConfig, Extremum};
+use panhead_features::{detect_steady_arms, fit_saturation, match_arms, DetectionConfig};
 use panhead_interaction_solver::IntegrationParameters;
 use panhead_ocl_model::{StaggerConfig, StaggerGeometry};
 use panhead_pantograph::FlexibleConfig;
@@ -276,19 +276,12 @@ pub fn measure(
         m.mean_min[s] = avg(&minima);
     }
     let found = detect_steady_arms(&windows.strips[0].rt, windows.centre[0], detection)?;
-    let mut matched = vec![false; arms.len()];
-    for d in &found {
-        let side = if d.kind == Extremum::Peak { 1.0 } else { -1.0 };
-        let hit = arms
-            .iter()
-            .enumerate()
-            .find(|(i, (x, s))| !matched[*i] && *s == side && (d.position - x).abs() <= quarter);
-        match hit {
-            Some((i, _)) => matched[i] = true,
-            None => m.false_detections += 1,
-        }
-    }
-    m.missed = matched.iter().filter(|v| !**v).count();
+    // The arm on the side the detection's kind shows (the nearest: at most one lies
+    // within a quarter span).
+    let (arms_x, sides): (Vec<f64>, Vec<f64>) = arms.iter().copied().unzip();
+    let hits = match_arms(&found, &arms_x, Some(&sides), quarter);
+    m.false_detections = hits.iter().filter(|h| h.is_none()).count();
+    m.missed = arms.len() - hits.iter().flatten().count();
     Ok(m)
 }
 

@@ -355,6 +355,41 @@ pub fn table4_deviation_calibrated(
         .collect()
 }
 
+/// The one rule that matches detected steady arms to the true ones: each detection, in
+/// order, takes the nearest arm not yet taken within `tolerance` (m) of it; with `sides`,
+/// only an arm on the side its kind shows (`sides[i] > 0` for a peak, the wire towards the
+/// right sensor; `< 0` for a notch). `arms_x` are the arms' positions (m). Returns each
+/// detection's arm index, `None` for a false detection.
+pub fn match_arms(
+    found: &[SteadyArm],
+    arms_x: &[f64],
+    sides: Option<&[f64]>,
+    tolerance: f64,
+) -> Vec<Option<usize>> {
+    let mut taken = vec![false; arms_x.len()];
+    found
+        .iter()
+        .map(|d| {
+            let side_ok = |i: usize| match (sides, d.kind) {
+                (None, _) => true,
+                (Some(s), Extremum::Peak) => s[i] > 0.0,
+                (Some(s), Extremum::Notch) => s[i] < 0.0,
+            };
+            let best = (0..arms_x.len())
+                .filter(|&i| !taken[i] && side_ok(i) && (arms_x[i] - d.position).abs() <= tolerance)
+                .min_by(|&a, &b| {
+                    (arms_x[a] - d.position)
+                        .abs()
+                        .total_cmp(&(arms_x[b] - d.position).abs())
+                });
+            if let Some(i) = best {
+                taken[i] = true;
+            }
+            best
+        })
+        .collect()
+}
+
 /// The median of `v` (the mean of the middle two for an even count).
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -461,6 +496,38 @@ pub fn table4(
 #[cfg(test)]
 mod deviation_tests {
     use super::*;
+
+    #[test]
+    fn detections_take_the_nearest_free_arm_within_the_tolerance() {
+        let at = |position: f64, kind| SteadyArm {
+            window: 0,
+            position,
+            kind,
+            prominence: 1.0,
+            width: 10.0,
+            placed: false,
+        };
+        let arms = [100.0, 155.0, 210.0];
+        let found = [
+            at(104.0, Extremum::Peak),
+            at(101.0, Extremum::Peak),
+            at(170.0, Extremum::Peak),
+            at(300.0, Extremum::Notch),
+            at(208.0, Extremum::Peak),
+        ];
+        // Any kind: 100 m taken first by the detection at 104 m, so 101 m finds none.
+        assert_eq!(
+            match_arms(&found, &arms, None, 13.75),
+            [Some(0), None, None, None, Some(2)]
+        );
+        // Sides: the arm at 210 m is left of the centre, so a peak does not take it.
+        let sides = [1.0, -1.0, -1.0];
+        assert_eq!(
+            match_arms(&found, &arms, Some(&sides), 13.75),
+            [Some(0), None, None, None, None]
+        );
+        assert_eq!(match_arms(&found, &arms, None, 20.0)[2], Some(1));
+    }
 
     #[test]
     fn a_sensor_gain_offset_is_fitted_out() {
