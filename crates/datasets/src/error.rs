@@ -83,8 +83,11 @@ pub enum DatasetError {
     #[error("parquet: {0}")]
     Parquet(String),
     /// A run lacks a sensor the pipeline needs.
-    #[error("the run has no sensor named {0:?} (the flexible-strip pantograph's sensors are leading_right, leading_left, trailing_right, trailing_left)")]
+    #[error("the run has no sensor named {0:?} (the flexible-strip pantograph's sensors are leading_right, leading_left, trailing_right, trailing_left; another pantograph's are named by a SensorMap)")]
     MissingSensor(String),
+    /// A [`crate::process::SensorMap`] that cannot name four distinct traces.
+    #[error("sensor map: {0}")]
+    InvalidSensorMap(String),
 }
 
 /// Fails with `field = value: must be allowed` unless `ok` and `value` is finite

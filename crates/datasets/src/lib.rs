@@ -74,8 +74,8 @@ pub use dispersion::{dispersion, DispersionCase, DispersionConfig, Randomness};
 pub use error::DatasetError;
 pub use line::{Line, LineConfig};
 pub use process::{
-    interference_band, Processing, Processor, RunWindows, StripInput, StripTrace, BAND_CLEARANCE,
-    DEFAULT_BAND, STRIPS,
+    interference_band, Processing, Processor, RunWindows, SensorMap, StripInput, StripTrace,
+    BAND_CLEARANCE, DEFAULT_BAND, STRIPS,
 };
 pub use recording::{Recording, RecordingColumns, RecordingMeta};
 pub use runner::{run_cases, RunCase};

@@ -146,10 +146,39 @@ pub struct StripInput<'a> {
     pub left: &'a [f64],
 }
 
+/// Which of a run's sensor traces ([`SensorTrace::name`]) are each strip's right (`+y`)
+/// and left (`−y`) sensor, in [`STRIPS`] order: `[right, left]` per strip. The default is
+/// the flexible-strip pantograph's own names (`leading_right`, `leading_left`, ...).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SensorMap {
+    /// The leading strip's `[right, left]` traces.
+    pub leading: [String; 2],
+    /// The trailing strip's `[right, left]` traces.
+    pub trailing: [String; 2],
+}
+
+impl Default for SensorMap {
+    fn default() -> Self {
+        let names = |strip: &str| [format!("{strip}_right"), format!("{strip}_left")];
+        Self {
+            leading: names(STRIPS[0]),
+            trailing: names(STRIPS[1]),
+        }
+    }
+}
+
+impl SensorMap {
+    /// The strips' `[right, left]` traces in [`STRIPS`] order.
+    pub fn strips(&self) -> [&[String; 2]; 2] {
+        [&self.leading, &self.trailing]
+    }
+}
+
 /// Processes runs; keeps the wavelet plan between runs of the same length (FFT plans and
 /// buffers are made once).
 pub struct Processor {
     processing: Processing,
+    sensors: SensorMap,
     cwt: Option<MorletCwt>,
     dt: f64,
 }
@@ -172,9 +201,25 @@ impl Processor {
         processing.window.validate()?;
         Ok(Self {
             processing,
+            sensors: SensorMap::default(),
             cwt: None,
             dt: 0.0,
         })
+    }
+
+    /// The same, reading each strip's signals from the traces `sensors` names (four
+    /// distinct, non-empty names).
+    pub fn with_sensors(mut self, sensors: SensorMap) -> Result<Self, DatasetError> {
+        let names: Vec<&String> = sensors.strips().into_iter().flatten().collect();
+        for (i, n) in names.iter().enumerate() {
+            if n.is_empty() || names[..i].contains(n) {
+                return Err(DatasetError::InvalidSensorMap(format!(
+                    "trace name {n:?} is empty or given twice: four distinct names are needed"
+                )));
+            }
+        }
+        self.sensors = sensors;
+        Ok(self)
     }
 
     /// The settings.
@@ -208,9 +253,9 @@ impl Processor {
         section: (f64, f64),
     ) -> Result<RunWindows, DatasetError> {
         let mut strips = Vec::with_capacity(STRIPS.len());
-        for name in STRIPS {
-            let right = sensor(out, pantograph, &format!("{name}_right"))?;
-            let left = sensor(out, pantograph, &format!("{name}_left"))?;
+        for (name, [r, l]) in STRIPS.into_iter().zip(self.sensors.strips()) {
+            let right = sensor(out, pantograph, r)?;
+            let left = sensor(out, pantograph, l)?;
             strips.push(StripInput {
                 name,
                 x: &right.x,
@@ -238,9 +283,10 @@ impl Processor {
         }
         let acq = Acquisition::new(sensors, out.dt)?;
         let mut recorded = Vec::with_capacity(STRIPS.len());
-        for (s, name) in STRIPS.into_iter().enumerate() {
-            let right = sensor(out, pantograph, &format!("{name}_right"))?;
-            let left = sensor(out, pantograph, &format!("{name}_left"))?;
+        let map = self.sensors.clone();
+        for (s, (name, [r, l])) in STRIPS.into_iter().zip(map.strips()).enumerate() {
+            let right = sensor(out, pantograph, r)?;
+            let left = sensor(out, pantograph, l)?;
             let id = SENSOR_STREAM + 2 * s as u64;
             recorded.push((
                 name,
@@ -400,6 +446,64 @@ mod tests {
         assert!((DEFAULT_BAND.fmin - band.fmin).abs() <= 0.05, "{band:?}");
         assert!((DEFAULT_BAND.fmax - band.fmax).abs() <= 0.05, "{band:?}");
         assert_eq!(Processing::default().band, DEFAULT_BAND);
+    }
+
+    #[test]
+    fn a_sensor_map_names_the_traces_to_read() {
+        use panhead_interaction_solver::{RunOutput, SensorTrace};
+        let dt = 1e-3;
+        let trace = |name: &str, f: f64| {
+            let mut t = SensorTrace::default();
+            t.name = name.into();
+            t.x = (0..4000).map(|i| 0.05 * i as f64).collect();
+            t.acceleration = (0..4000)
+                .map(|i| (std::f64::consts::TAU * f * i as f64 * dt).sin())
+                .collect();
+            t
+        };
+        let mut out = RunOutput::default();
+        out.dt = dt;
+        // The strips' traces under other names, the left sensors swapped on purpose.
+        out.sensors = vec![
+            trace("a", 20.0),
+            trace("b", 25.0),
+            trace("c", 30.0),
+            trace("d", 15.0),
+        ];
+        let names = |r: &str, l: &str| [r.to_string(), l.to_string()];
+        let map = SensorMap {
+            leading: names("a", "b"),
+            trailing: names("c", "d"),
+        };
+        let mut p = Processor::new(Processing::default())
+            .unwrap()
+            .with_sensors(map)
+            .unwrap();
+        let w = p.process(&out, 0, (20.0, 180.0)).unwrap();
+        // Renamed, the traces give what they give under the default names.
+        for (t, n) in out.sensors.iter_mut().zip([
+            "leading_right",
+            "leading_left",
+            "trailing_right",
+            "trailing_left",
+        ]) {
+            t.name = n.into();
+        }
+        let mut q = Processor::new(Processing::default()).unwrap();
+        assert_eq!(w, q.process(&out, 0, (20.0, 180.0)).unwrap());
+        // The default names are gone from a renamed run's view.
+        let mut renamed = out.clone();
+        renamed.sensors = vec![trace("a", 1.0)];
+        let e = q.process(&renamed, 0, (20.0, 180.0));
+        assert!(matches!(e, Err(DatasetError::MissingSensor(_))));
+        let twice = SensorMap {
+            leading: names("a", "a"),
+            trailing: names("c", "d"),
+        };
+        assert!(Processor::new(Processing::default())
+            .unwrap()
+            .with_sensors(twice)
+            .is_err());
     }
 
     #[test]
