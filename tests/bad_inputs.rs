@@ -521,6 +521,23 @@ const CASES: &[Case] = &[
         // with a corrected scenario is refused as another dataset) and no record.
         no_output: None,
     },
+    Case {
+        files: &[("mass.toml", "name = \"m\"\nstrip_mass_scatter = 0.6\n")],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/mass.toml",
+            "--speed",
+            "300",
+            "--count",
+            "1",
+            "--out",
+            "{d}/ds_mass",
+        ],
+        needle: "strip_mass_scatter = 0.6",
+        no_output: Some("ds_mass"),
+    },
     // Messages that once blamed the wrong thing.
     Case {
         files: &[(

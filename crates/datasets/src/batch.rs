@@ -15,7 +15,7 @@ use panhead_interaction_solver::{l2_cache_bytes, lane_width_for_cache, Simulatio
 
 use crate::error::DatasetError;
 use crate::scenario::SimulationDraw;
-use crate::simulation::{process, SimulationResult, StudyLine, StudyRun, StudySetup};
+use crate::simulation::{process, Pantographs, SimulationResult, StudyLine, StudyRun, StudySetup};
 
 /// How [`simulate_all`] runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -93,6 +93,7 @@ pub fn simulate_all(
     };
     let processing = Mutex::new(0.0);
     let work = || -> Result<(), DatasetError> {
+        let models = Pantographs::new();
         let mut jobs = std::iter::from_fn(|| {
             if failed.load(Ordering::Relaxed) {
                 return None;
@@ -101,7 +102,7 @@ pub fn simulate_all(
             if k >= count {
                 return None;
             }
-            match draw(k).and_then(|d| StudyRun::new(&study, setup, k, d)) {
+            match draw(k).and_then(|d| StudyRun::new(&study, &models, setup, k, d)) {
                 Ok(run) => Some(Ok(run)),
                 Err(e) => {
                     fail(k, e);

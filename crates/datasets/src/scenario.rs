@@ -173,6 +173,12 @@ pub struct Scenario {
     pub faulty_threshold: f64,
     /// The line, pantograph, integration and processing (the paper's by default).
     pub setup: StudySetup,
+    /// Relative scatter of each run's strip mass, in [0, 0.5): both strips' material
+    /// densities (graphite and carrier) scaled by `1 + s·U(−1, 1)`, as worn or replaced
+    /// carbon strips differ in mass; the stiffness stays. 0 (the paper's nominal strip,
+    /// left out of files then) by default.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub strip_mass_scatter: f64,
     /// The strips' accelerometers and recorder (`[sensors]`; the paper's ideal signals by
     /// default, left out of files then, so manifests keep their bytes).
     #[serde(skip_serializing_if = "SensorModel::is_ideal")]
@@ -194,8 +200,21 @@ impl Default for Scenario {
             faulty_threshold: 0.05,
             setup: StudySetup::default(),
             sensors: SensorModel::default(),
+            strip_mass_scatter: 0.0,
         }
     }
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 impl Scenario {
@@ -280,6 +299,13 @@ impl Scenario {
         check("disturbance_std", s, s >= 0.0, "finite and ≥ 0 m")?;
         let t = self.faulty_threshold;
         check("faulty_threshold", t, t > 0.0, "finite and > 0 m")?;
+        let m = self.strip_mass_scatter;
+        check(
+            "strip_mass_scatter",
+            m,
+            (0.0..0.5).contains(&m),
+            "finite and in [0, 0.5)",
+        )?;
         self.setup.validate()?;
         // The recorder's rate against the simulation's, before any work.
         Acquisition::new(&self.sensors, self.setup.integration.dt)?;
@@ -328,6 +354,10 @@ pub struct Conditions {
     pub st_ct: f64,
     /// Disturbed steady arms (support index, extra offset in m), by support.
     pub disturbed: Vec<SteadyArmOffset>,
+    /// The strips' mass against the setup's pantograph (1: nominal; left out of records
+    /// then, so they keep their bytes).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub strip_mass_factor: f64,
 }
 
 /// One simulation's draw: its conditions and the installation randomness.
@@ -352,6 +382,7 @@ fn stream(seed: u64, id: u64) -> ChaCha8Rng {
 const SPEED_STREAM: u64 = 16;
 const STAGGER_STREAM: u64 = 17;
 const DISTURB_STREAM: u64 = 18;
+const MASS_STREAM: u64 = 19;
 // The sensors draw from streams 32 on (`process::SENSOR_STREAM`).
 
 impl Scenario {
@@ -405,6 +436,8 @@ impl Scenario {
         }
         disturbed.sort_by_key(|d| d.support);
         let installation = InstallationSample::draw(&self.installation, counts, st_amp, seed)?;
+        let u: f64 = stream(seed, MASS_STREAM).gen();
+        let strip_mass_factor = 1.0 + self.strip_mass_scatter * (2.0 * u - 1.0);
         Ok(SimulationDraw {
             conditions: Conditions {
                 index,
@@ -414,6 +447,7 @@ impl Scenario {
                 st_amp,
                 st_ct,
                 disturbed,
+                strip_mass_factor,
             },
             installation,
             sensors: self.sensors,

@@ -185,7 +185,8 @@ fn simulate_on(
 ) -> Result<SimulationResult, DatasetError> {
     let sim =
         panhead_interaction_solver::Simulation::new(study.line.catenary(), setup.integration)?;
-    let run = StudyRun::new(study, setup, 0, draw.clone())?;
+    let models = typed_arena::Arena::new();
+    let run = StudyRun::new(study, &models, setup, 0, draw.clone())?;
     let mut out = None;
     sim.run_stream(
         1,
@@ -237,10 +238,16 @@ pub(crate) struct StudyRun<'p> {
     pub started: std::time::Instant,
 }
 
+/// Where runs whose strips are not the setup's keep their own pantograph: one arena per
+/// thread, freed when its runs are done.
+pub(crate) type Pantographs = typed_arena::Arena<FlexiblePantograph>;
+
 impl<'p> StudyRun<'p> {
-    /// `draw` on `study`'s line, with the caller's `tag`.
+    /// `draw` on `study`'s line, with the caller's `tag`; a run with its own strip mass
+    /// builds its pantograph in `models`.
     pub fn new(
         study: &'p StudyLine,
+        models: &'p Pantographs,
         setup: &StudySetup,
         tag: usize,
         draw: SimulationDraw,
@@ -269,8 +276,16 @@ impl<'p> StudyRun<'p> {
             .unwrap_or_else(|| SpeedProfile::constant(c.speed_kmh));
         let duration = line.duration_of(&speed.trajectory(line.run_start())?, lead);
         panhead_interaction_solver::check_run_steps(duration, setup.integration.dt)?;
+        let model: &'p FlexiblePantograph = if c.strip_mass_factor == 1.0 {
+            &study.panto
+        } else {
+            let mut config = setup.pantograph.clone();
+            config.strip.graphite.density *= c.strip_mass_factor;
+            config.strip.carrier.density *= c.strip_mass_factor;
+            models.alloc(FlexiblePantograph::new(&config)?)
+        };
         let pantographs = vec![PantographRun {
-            model: &study.panto,
+            model,
             start: line.run_start(),
             speed,
         }];
@@ -483,6 +498,7 @@ impl RunConfig {
                 st_amp: self.st_amp,
                 st_ct: self.st_ct,
                 disturbed: self.disturbed.clone(),
+                strip_mass_factor: 1.0,
             },
             installation,
             sensors: self.sensors,
@@ -493,6 +509,62 @@ impl RunConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_run_with_its_own_strip_mass_gets_its_own_pantograph() {
+        let mut scenario = crate::Scenario::preset("sc1").unwrap();
+        scenario.setup.line.catenary.geometry.spans = 4;
+        let counts = scenario.setup.counts().unwrap();
+        // Off: every factor 1, records without the key.
+        let plain = scenario.draw(3, 200.0, 0, counts).unwrap();
+        assert_eq!(plain.conditions.strip_mass_factor, 1.0);
+        assert!(!serde_json::to_string(&plain.conditions)
+            .unwrap()
+            .contains("strip_mass_factor"));
+        scenario.strip_mass_scatter = 0.2;
+        let factors: Vec<f64> = (0..200)
+            .map(|k| {
+                scenario
+                    .draw(3, 200.0, k, counts)
+                    .unwrap()
+                    .conditions
+                    .strip_mass_factor
+            })
+            .collect();
+        assert!(factors.iter().all(|f| (0.8..=1.2).contains(f)));
+        let mean = factors.iter().sum::<f64>() / 200.0;
+        assert!((mean - 1.0).abs() < 0.02, "{mean}");
+        // The scatter leaves the other draws alone.
+        let scattered = scenario.draw(3, 200.0, 0, counts).unwrap();
+        assert_eq!(scattered.installation, plain.installation);
+        assert_eq!(scattered.conditions.st_amp, plain.conditions.st_amp);
+        // Its strips weigh the factor times the nominal strips; the shared model stays.
+        let study = StudyLine::new(&scenario.setup).unwrap();
+        let models = Pantographs::new();
+        let run = StudyRun::new(&study, &models, &scenario.setup, 0, scattered.clone()).unwrap();
+        let f = scattered.conditions.strip_mass_factor;
+        assert!(f != 1.0);
+        let nominal = study.panto.strip().mass;
+        let own = run.pantographs()[0].model;
+        assert!(!std::ptr::eq(
+            own as *const _ as *const u8,
+            &study.panto as *const _ as *const u8
+        ));
+        assert_eq!(models.len(), 1);
+        let heavy = FlexiblePantograph::new(&{
+            let mut c = scenario.setup.pantograph.clone();
+            c.strip.graphite.density *= f;
+            c.strip.carrier.density *= f;
+            c
+        })
+        .unwrap();
+        assert!((heavy.strip().mass - f * nominal).abs() < 1e-12 * nominal);
+        use panhead_pantograph::Pantograph;
+        assert_eq!(own.mass(), heavy.mass());
+        assert_ne!(own.mass(), study.panto.mass());
+        let bad = crate::Scenario::from_toml_str("strip_mass_scatter = 0.5\n").unwrap_err();
+        assert!(bad.to_string().contains("strip_mass_scatter"), "{bad}");
+    }
 
     #[test]
     fn stored_setups_without_the_saturation_read_as_the_straight_line() {
