@@ -31,7 +31,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut cases = Vec::new();
     for &c3 in &dampings {
         for &speed in &base.sweep_speeds {
-            let mut p = base.pantograph.clone();
+            let mut p = base.setup.pantograph.clone();
             p.lumped.c3 = c3;
             cases.push(RunCase {
                 speed_kmh: speed,
@@ -56,8 +56,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &|d, t| eprint!("\r{d}/{t} runs"),
     )?;
     eprintln!();
-    let p = FlexiblePantograph::new(&base.pantograph)?;
-    let (k, mass) = (base.pantograph.lumped.k3 / 4.0, p.strip().mass);
+    let p = FlexiblePantograph::new(&base.setup.pantograph)?;
+    let (k, mass) = (base.setup.pantograph.lumped.k3 / 4.0, p.strip().mass);
     let critical = 2.0 * (2.0 * k * mass).sqrt();
     println!("| c3 (N·s/m) | heave damping ratio | km/h | r leading | r trailing | mean max leading | missed + false arms |");
     println!("|---|---|---|---|---|---|---|");

@@ -28,7 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         config.sweep_speeds = vec![speed];
         config.study_speed = speed;
         config.amplitudes = vec![0.1, 0.2];
-        config.attachment_stiffnesses = vec![config.pantograph.lumped.k3 / 4.0];
+        config.attachment_stiffnesses = vec![config.setup.pantograph.lumped.k3 / 4.0];
         config.graphite_heights = (0..=12).map(|i| 0.010 + 0.00125 * f64::from(i)).collect();
         let report = validate_stagger(&config, threads, &|d, t| eprint!("\r{d}/{t} runs"))?;
         eprintln!();
@@ -38,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .find(|s| s.figure == "13/15")
             .ok_or("no strip-mass series in the report")?;
         for (i, &height) in series.values.iter().enumerate() {
-            let mut p = config.pantograph.clone();
+            let mut p = config.setup.pantograph.clone();
             p.strip.graphite.height = height;
             let pantograph = FlexiblePantograph::new(&p)?;
             let [heave, roll] = pantograph.rigid_strip_frequencies();

@@ -39,7 +39,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("|---|---|---|---|---|---|");
     for &zeta in &ratios {
         let mut config = StaggerValidation::default();
-        config.pantograph.modal_damping = zeta;
+        config.setup.pantograph.modal_damping = zeta;
         let low = config.sweep_speeds[0];
         let report = validate_stagger(&config, threads, &|d, t| eprint!("\r{d}/{t} runs"))?;
         eprintln!();

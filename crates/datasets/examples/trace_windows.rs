@@ -32,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(&fmin) = args.get(3) {
         processing.band.fmin = fmin;
     }
-    let line = Line::new(&config.line)?;
+    let line = Line::new(&config.setup.line)?;
     let nominal = StaggerConfig {
         amplitude: 0.2,
         centre: 0.0,
@@ -41,7 +41,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let stagger = StaggerGeometry::new(&nominal, line.supports(), &[], &[])?;
     let case = RunCase {
         speed_kmh,
-        pantograph: config.pantograph.clone(),
+        pantograph: config.setup.pantograph.clone(),
         stagger: stagger.clone(),
         wear: None,
     };

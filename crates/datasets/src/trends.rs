@@ -15,25 +15,24 @@
 //!   its kind (a peak for the right); unmatched arms are missed, unmatched detections false.
 
 use panhead_features::{detect_steady_arms, fit_saturation, match_arms, DetectionConfig};
-use panhead_interaction_solver::IntegrationParameters;
 use panhead_ocl_model::{StaggerConfig, StaggerGeometry};
 use panhead_pantograph::FlexibleConfig;
 use serde::Serialize;
 
 use crate::dispersion::{dispersion, DispersionCase, DispersionConfig, Randomness};
 use crate::error::DatasetError;
-use crate::line::{Line, LineConfig};
-use crate::process::{Processing, Processor, RunWindows, STRIPS};
+use crate::line::Line;
+use crate::process::{Processor, RunWindows, STRIPS};
 use crate::runner::{run_cases, RunCase};
-use crate::simulation::{StudySetup, DEFAULT_SATURATION};
+use crate::simulation::StudySetup;
 
 /// What `panhead validate stagger` runs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StaggerValidation {
-    /// The line (paper: 14 spans).
-    pub line: LineConfig,
-    /// The pantograph (the paper's flexible-strip model).
-    pub pantograph: FlexibleConfig,
+    /// The line, pantograph, integration, processing and Table 4's reading
+    /// (`deviation_saturation_m`, checked against Fig. 11's extremes when set): the
+    /// study's own setup, so the checks run what the datasets run.
+    pub setup: StudySetup,
     /// Speeds of the Fig. 8 sweep (km/h); 40 and 300 must be among them for Fig. 18b.
     pub sweep_speeds: Vec<f64>,
     /// Speed of the stagger studies, Figs. 10–11 (km/h): the paper's Section 3 states
@@ -49,13 +48,6 @@ pub struct StaggerValidation {
     pub graphite_heights: Vec<f64>,
     /// Stiffness of one attachment, Fig. 14 (N/m); `k3` is four times it.
     pub attachment_stiffnesses: Vec<f64>,
-    /// The signal processing.
-    pub processing: Processing,
-    /// Time integration and contact.
-    pub integration: IntegrationParameters,
-    /// Table 4's reading of `Rt_stag` (the setup's `deviation_saturation_m`): checked
-    /// against Fig. 11's extremes when set.
-    pub deviation_saturation_m: Option<[f64; 2]>,
     /// Fig. 17's dispersion study (with randomness, so run through the datasets' batch
     /// path); `None` leaves it out.
     pub dispersion: Option<DispersionConfig>,
@@ -64,8 +56,7 @@ pub struct StaggerValidation {
 impl Default for StaggerValidation {
     fn default() -> Self {
         Self {
-            line: LineConfig::default(),
-            pantograph: FlexibleConfig::default(),
+            setup: StudySetup::default(),
             sweep_speeds: vec![
                 40.0, 70.0, 95.0, 97.5, 100.0, 102.5, 105.0, 150.0, 200.0, 250.0, 300.0,
             ],
@@ -74,9 +65,6 @@ impl Default for StaggerValidation {
             amplitudes: vec![0.05, 0.10, 0.15, 0.20, 0.25, 0.30],
             graphite_heights: vec![0.010, 0.015, 0.020, 0.025],
             attachment_stiffnesses: vec![1250.0, 1750.0, 2250.0],
-            processing: Processing::default(),
-            integration: IntegrationParameters::default(),
-            deviation_saturation_m: Some(DEFAULT_SATURATION),
             dispersion: Some(DispersionConfig::default()),
         }
     }
@@ -86,26 +74,14 @@ impl StaggerValidation {
     /// The default checks on `setup`'s line, pantograph, integration and processing.
     pub fn with_setup(setup: &StudySetup) -> Self {
         Self {
-            line: setup.line.clone(),
-            pantograph: setup.pantograph.clone(),
-            processing: setup.processing,
-            integration: setup.integration,
-            deviation_saturation_m: setup.deviation_saturation_m,
+            setup: setup.clone(),
             ..Self::default()
         }
     }
 
-    /// The study setup of the Fig. 17 runs: this line, pantograph, integration and
-    /// processing, the datasets' detection.
+    /// The study setup of the Fig. 17 runs.
     pub fn setup(&self) -> StudySetup {
-        StudySetup {
-            line: self.line.clone(),
-            pantograph: self.pantograph.clone(),
-            processing: self.processing,
-            integration: self.integration,
-            deviation_saturation_m: self.deviation_saturation_m,
-            ..StudySetup::default()
-        }
+        self.setup.clone()
     }
 }
 
@@ -300,16 +276,23 @@ fn run_measured(
 ) -> Result<Vec<TraceMeasures>, DatasetError> {
     let runs: Vec<RunCase> = cases.iter().map(|(c, _)| c.clone()).collect();
     let detection = DetectionConfig {
-        spacing: config.processing.window.hop(),
+        spacing: config.setup.processing.window.hop(),
         ..DetectionConfig::default()
     };
     let section = line.section();
     let consume = |i: usize, out| {
-        let mut processor = Processor::new(config.processing)?;
+        let mut processor = Processor::new(config.setup.processing)?;
         let w = processor.process(&out, 0, section)?;
         measure(&w, line, &cases[i].1, &runs[i].stagger, &detection)
     };
-    run_cases(line, config.integration, &runs, threads, &consume, progress)
+    run_cases(
+        line,
+        config.setup.integration,
+        &runs,
+        threads,
+        &consume,
+        progress,
+    )
 }
 
 /// Fig. 18's sweep alone: the measures of a centred 0.2 m stagger at each of `config`'s
@@ -320,7 +303,7 @@ pub fn speed_sweep(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<TraceMeasures>, DatasetError> {
     check_speeds("sweep_speeds", &config.sweep_speeds)?;
-    let line = Line::new(&config.line)?;
+    let line = Line::new(&config.setup.line)?;
     let st = StaggerConfig {
         amplitude: 0.2,
         centre: 0.0,
@@ -334,7 +317,7 @@ pub fn speed_sweep(
             (
                 RunCase {
                     speed_kmh,
-                    pantograph: config.pantograph.clone(),
+                    pantograph: config.setup.pantograph.clone(),
                     stagger: stagger.clone(),
                     wear: None,
                 },
@@ -370,7 +353,7 @@ pub fn validate_stagger(
     if let Some(d) = &config.dispersion {
         d.validate()?;
     }
-    let line = Line::new(&config.line)?;
+    let line = Line::new(&config.setup.line)?;
     let nominal = |amplitude: f64, centre: f64| StaggerConfig {
         amplitude,
         centre,
@@ -392,7 +375,7 @@ pub fn validate_stagger(
             st,
         ))
     };
-    let p0 = &config.pantograph;
+    let p0 = &config.setup.pantograph;
     let (vt, v) = (config.trace_speed, config.study_speed);
     for &speed in &config.sweep_speeds {
         cases.push(case(speed, p0.clone(), nominal(0.2, 0.0))?);
@@ -554,7 +537,7 @@ pub fn validate_stagger(
     };
     // Table 4's reading of Rt_stag: the node y₀ of an artanh law through these extremes
     // is the setup's, within 10 %.
-    if let Some(y0) = config.deviation_saturation_m {
+    if let Some(y0) = config.setup.deviation_saturation_m {
         for (s, strip) in STRIPS.iter().enumerate() {
             let points: Vec<(f64, f64)> = amps
                 .iter()

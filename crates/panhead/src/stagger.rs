@@ -51,19 +51,19 @@ pub fn run(
         out.json(checks)?;
         return Ok(passed == checks.len());
     }
-    let p = &config.pantograph;
+    let p = &config.setup.pantograph;
     out.line(format_args!(
         "Stagger trace against the paper's trends (Figs. 8, 10, 11, 13–15, 18b; §5.1.3)"
     ))?;
     out.line(format_args!(
         "{} spans, flexible-strip pantograph (attachment damping c3 = {} N·s/m, modal damping {}), no randomness; SAWP {}–{} Hz, {} m windows at {:.0} % overlap; Figs. 10–11 at {} km/h, Figs. 13–15 at {} km/h\n",
-        config.line.catenary.geometry.spans,
+        config.setup.line.catenary.geometry.spans,
         p.lumped.c3,
         p.modal_damping,
-        config.processing.band.fmin,
-        config.processing.band.fmax,
-        config.processing.window.length,
-        100.0 * config.processing.window.overlap,
+        config.setup.processing.band.fmin,
+        config.setup.processing.band.fmax,
+        config.setup.processing.window.length,
+        100.0 * config.setup.processing.window.overlap,
         config.trace_speed,
         config.study_speed
     ))?;

@@ -92,11 +92,8 @@ pub fn simulations(
                 speeds.len()
             ));
             let config = StaggerValidation {
-                line: profile.setup.line.clone(),
-                pantograph: profile.setup.pantograph.clone(),
                 sweep_speeds: speeds.clone(),
-                processing: profile.setup.processing,
-                ..StaggerValidation::default()
+                ..StaggerValidation::with_setup(&profile.setup)
             };
             let m = speed_sweep(&config, threads, &|_, _| {})?;
             let f = Fig18 {
