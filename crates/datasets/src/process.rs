@@ -252,18 +252,29 @@ impl Processor {
         pantograph: usize,
         section: (f64, f64),
     ) -> Result<RunWindows, DatasetError> {
-        let mut strips = Vec::with_capacity(STRIPS.len());
-        for (name, [r, l]) in STRIPS.into_iter().zip(self.sensors.strips()) {
-            let right = sensor(out, pantograph, r)?;
-            let left = sensor(out, pantograph, l)?;
-            strips.push(StripInput {
+        let strips = self
+            .strip_traces(out, pantograph)?
+            .map(|(name, right, left)| StripInput {
                 name,
                 x: &right.x,
                 right: &right.acceleration,
                 left: &left.acceleration,
             });
-        }
         self.process_strips(out.dt, &strips, section)
+    }
+
+    /// Each strip's name and its right and left traces in `out`, as the map names them.
+    fn strip_traces<'a>(
+        &self,
+        out: &'a RunOutput,
+        pantograph: usize,
+    ) -> Result<[(&'static str, &'a SensorTrace, &'a SensorTrace); 2], DatasetError> {
+        let [lead, trail] = self.sensors.strips();
+        let pair = |[r, l]: &[String; 2]| -> Result<_, DatasetError> {
+            Ok((sensor(out, pantograph, r)?, sensor(out, pantograph, l)?))
+        };
+        let ((lr, ll), (tr, tl)) = (pair(lead)?, pair(trail)?);
+        Ok([(STRIPS[0], lr, ll), (STRIPS[1], tr, tl)])
     }
 
     /// [`Processor::process`] of the signals as `sensors` record them: each strip's right
@@ -283,10 +294,8 @@ impl Processor {
         }
         let acq = Acquisition::new(sensors, out.dt)?;
         let mut recorded = Vec::with_capacity(STRIPS.len());
-        let map = self.sensors.clone();
-        for (s, (name, [r, l])) in STRIPS.into_iter().zip(map.strips()).enumerate() {
-            let right = sensor(out, pantograph, r)?;
-            let left = sensor(out, pantograph, l)?;
+        for (s, (name, right, left)) in self.strip_traces(out, pantograph)?.into_iter().enumerate()
+        {
             let id = SENSOR_STREAM + 2 * s as u64;
             recorded.push((
                 name,

@@ -78,11 +78,6 @@ impl StaggerValidation {
             ..Self::default()
         }
     }
-
-    /// The study setup of the Fig. 17 runs.
-    pub fn setup(&self) -> StudySetup {
-        self.setup.clone()
-    }
 }
 
 /// One check beside the paper's value.
@@ -611,7 +606,7 @@ pub fn validate_stagger(
     let dispersion = match &config.dispersion {
         Some(d) => {
             let first = cases.len();
-            let found = dispersion(&config.setup(), d, threads, &|done, _| {
+            let found = dispersion(&config.setup, d, threads, &|done, _| {
                 progress(first + done, total)
             })?;
             checks.extend(dispersion_checks(&found));

@@ -287,20 +287,14 @@ pub fn table4_deviation_calibrated(
     };
     let gain = |s: usize| -> f64 {
         let r = rt[s];
-        let mut ratios: Vec<f64> = r
+        let ratios: Vec<f64> = r
             .iter()
             .zip(nominal)
             .filter(|(_, n)| n.abs() >= GAIN_MIN_NOMINAL)
             .map(|(v, n)| v / shape(s, *n))
             .collect();
         if ratios.len() >= 3 {
-            ratios.sort_by(f64::total_cmp);
-            let m = ratios.len() / 2;
-            return if ratios.len() % 2 == 1 {
-                ratios[m]
-            } else {
-                0.5 * (ratios[m - 1] + ratios[m])
-            };
+            return median(ratios);
         }
         let nn: f64 = nominal
             .iter()
