@@ -19,7 +19,7 @@
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use serde::{Deserialize, Serialize};
 
@@ -421,6 +421,20 @@ pub fn generate(
     options: GenerateOptions,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<Manifest, DatasetError> {
+    generate_until(dir, spec, options, progress, &AtomicBool::new(false))
+}
+
+/// [`generate`] that ends with [`DatasetError::Stopped`] once `stop` is set (by another
+/// thread: a Ctrl-C handler, a notebook's interrupt). The first run to finish after it
+/// ends the generation: no new run starts, the runs in flight are dropped, and every
+/// record already written stays, so a rerun resumes from them.
+pub fn generate_until(
+    dir: &Path,
+    spec: &DatasetSpec,
+    options: GenerateOptions,
+    progress: &(dyn Fn(u64, u64) + Sync),
+    stop: &AtomicBool,
+) -> Result<Manifest, DatasetError> {
     spec.validate()?;
     let counts = spec.scenario.setup.counts()?;
     let mut manifest = Manifest {
@@ -460,6 +474,9 @@ pub fn generate(
     let scenario = &spec.scenario;
     let consume =
         |_: usize, draw: SimulationDraw, r: SimulationResult| -> Result<(), DatasetError> {
+            if stop.load(Ordering::Relaxed) {
+                return Err(DatasetError::Stopped);
+            }
             let index = draw.conditions.index;
             if let Some(run) = &r.run {
                 let table = crate::output::signals_table(run, &r.stagger)?;

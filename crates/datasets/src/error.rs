@@ -8,6 +8,9 @@ pub enum DatasetError {
     /// one returned; this one only travels inside).
     #[error("stopped: another run failed")]
     Interrupted,
+    /// Stopped on request ([`crate::generate_until`]).
+    #[error("stopped on request: the finished runs are kept, and a rerun resumes from them")]
+    Stopped,
     /// The catenary model rejected its input.
     #[error(transparent)]
     Ocl(#[from] panhead_ocl_model::OclError),

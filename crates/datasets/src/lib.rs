@@ -66,8 +66,8 @@ pub mod table;
 pub mod trends;
 
 pub use dataset::{
-    bench, generate, info, merge, records, write_atomic, DatasetSpec, DetectionStats,
-    GenerateOptions, Manifest, RunRecord, Shard, SpeedBench,
+    bench, generate, generate_until, info, merge, records, write_atomic, DatasetSpec,
+    DetectionStats, GenerateOptions, Manifest, RunRecord, Shard, SpeedBench,
 };
 pub use diagnosis::{recording_sections, RecordingSection, SectionLayout};
 pub use dispersion::{dispersion, DispersionCase, DispersionConfig, Randomness};
