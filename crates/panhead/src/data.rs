@@ -119,13 +119,7 @@ pub struct GenerateArgs {
     lanes: Option<usize>,
 }
 
-pub(crate) fn threads(n: Option<usize>) -> Result<usize, CliError> {
-    match n {
-        Some(0) => Err(CliError::Usage("--threads must be at least 1".into())),
-        Some(n) => Ok(n),
-        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
-    }
-}
+pub(crate) use panhead_study::options::threads;
 
 /// `--lanes`: one of the solver's lane widths.
 pub(crate) fn lanes(n: Option<usize>) -> Result<Option<usize>, CliError> {

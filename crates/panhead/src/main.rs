@@ -1,6 +1,7 @@
 //! `panhead`: the command-line program of the panhead workspace, which joins the stage
 //! libraries (`panhead-ocl-model`, `-pantograph`, `-interaction-solver`, `-wavelet`,
-//! `-features`, `-datasets`, `-ml`) into the paper's study.
+//! `-features`, `-datasets`, `-ml`, `-study`) into commands; the study itself
+//! (`reproduce`, `infer`) is the `panhead-study` library.
 //!
 //! Where to start:
 //! - `panhead reproduce --profile smoke`: the study end to end at smoke size (datasets,
@@ -27,16 +28,18 @@ use clap::{Parser, Subcommand};
 
 mod data;
 mod dynamic;
-mod error;
-mod infer;
 mod ml;
-mod output;
 mod pantograph;
-mod reproduce;
 mod sawp;
-mod signal_io;
 mod stagger;
 mod validate;
+
+// The study (`reproduce`, `infer`) and its error, output and signal helpers live in the
+// `panhead-study` library; the commands here use them under their old names.
+mod error {
+    pub use panhead_study::error::{read_text, StudyError as CliError};
+}
+use panhead_study::{infer, output, reproduce, signal_io};
 
 pub use error::CliError;
 
@@ -103,12 +106,12 @@ enum Command {
     /// the faulty steady-arm classifier (CV and Scenario 3), figures, `report.md` and
     /// `results.json` (`{profile, st_amp, st_ct, sa, timings_s}`; see docs/reproduce.md).
     /// Progress on stderr; a rerun reuses finished datasets and models.
-    Reproduce(reproduce::ReproduceArgs),
+    Reproduce(reproduce::ReproduceOptions),
     /// A recording diagnosed with the models of `panhead reproduce`: per section the
     /// estimated stagger amplitude and centre with the models' CV uncertainty, per
     /// detected steady arm the probability that it is faulty and the F1/F2 decisions
     /// (see docs/recordings.md).
-    Infer(infer::InferArgs),
+    Infer(infer::InferOptions),
     /// The flexible-strip pantograph: strip mass, inertia and natural frequencies.
     Pantograph {
         /// Pantograph configuration (TOML); defaults to the paper's model.

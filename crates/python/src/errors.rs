@@ -19,3 +19,12 @@ pub fn dataset(e: DatasetError) -> PyErr {
         e => value(e),
     }
 }
+
+/// A study error: `OSError` for the file system, `ValueError` for everything else.
+pub fn study(e: panhead_study::StudyError) -> PyErr {
+    match e {
+        panhead_study::StudyError::Io { .. } => PyOSError::new_err(e.to_string()),
+        panhead_study::StudyError::Datasets(e) => dataset(e),
+        e => value(e),
+    }
+}

@@ -1,7 +1,7 @@
 //! # panhead-python
 //!
 //! The Python module `panhead` (its native part, `panhead._panhead`), built by maturin
-//! from this crate: `pip install ./crates/python`. It is a thin layer over the Rust
+//! from this crate over `panhead-wavelet`, `-features`, `-datasets` and `-study`: `pip install ./crates/python`. It is a thin layer over the Rust
 //! libraries; each function checks its arrays at the boundary (module `arrays`), releases the
 //! GIL while it computes, and turns every error into a Python exception that names the
 //! field and its allowed range (`ValueError`, `TypeError`, `OSError`; a Rust panic
@@ -35,5 +35,6 @@ fn _panhead(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(features::table4, m)?)?;
     m.add_function(wrap_pyfunction!(run::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(run::generate, m)?)?;
+    m.add_function(wrap_pyfunction!(run::infer, m)?)?;
     Ok(())
 }

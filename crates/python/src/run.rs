@@ -19,7 +19,7 @@ use pyo3::types::{PyDict, PyString};
 use serde_json::json;
 
 use crate::arrays::table_dict;
-use crate::errors::{dataset, value};
+use crate::errors::{dataset, study, value};
 
 /// Most bytes of a scenario or run file (a bound before reading it).
 const MAX_FILE_BYTES: u64 = 1 << 20;
@@ -338,5 +338,41 @@ pub fn generate<'py>(
     )?
     .map_err(dataset)?;
     let text = serde_json::to_string(&manifest).map_err(value)?;
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+/// Diagnoses a recording (CSV, Parquet, or `.npy` with its JSON sidecar; the format of
+/// docs/recordings.md) with the models of a finished `panhead reproduce` folder, as
+/// `panhead infer --json` does: the same dict. `columns` renames the recording's columns
+/// (`{"t_s": "time"}`); `supports` gives the line's support positions (m).
+#[pyfunction]
+#[pyo3(signature = (recording, models, *, columns=None, supports=None))]
+pub fn infer<'py>(
+    py: Python<'py>,
+    recording: PathBuf,
+    models: PathBuf,
+    columns: Option<std::collections::BTreeMap<String, String>>,
+    supports: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut names = panhead_datasets::RecordingColumns::default();
+    for (key, name) in columns.unwrap_or_default() {
+        names.rename(&key, &name).map_err(dataset)?;
+    }
+    let supports = match supports {
+        Some(s) => Some(
+            crate::arrays::signal("supports", s, 1)?
+                .as_slice()?
+                .to_vec(),
+        ),
+        None => None,
+    };
+    let d = on_worker(
+        py,
+        move || panhead_study::infer::diagnose(&models, &recording, &names, supports),
+        &mut |_| Ok(()),
+        &|_, _| {},
+    )?
+    .map_err(study)?;
+    let text = serde_json::to_string(&d).map_err(value)?;
     py.import("json")?.call_method1("loads", (text,))
 }

@@ -185,3 +185,30 @@ def test_window_means_of_sawp_are_the_studys_window_sawp():
     assert panhead.features.table3(strips) == run["table3"]
     with pytest.raises(ValueError, match="positions"):
         panhead.window_means(np.ones(10), np.arange(9.0))
+
+
+def test_infer_gives_the_diagnosis_of_panhead_infer(panhead_cli, tmp_path):
+    study = tmp_path / "study"
+    panhead_cli("reproduce", "--config", FIXTURES / "tiny_reproduce.toml", "--out", study,
+                "--threads", 2)
+    run = tmp_path / "run"
+    panhead_cli("simulate", "--config", TINY_RUN, "--out", run)
+    recording = run / "signals.csv"
+    theirs = json.loads(panhead_cli("infer", "--models", study, "--recording", recording,
+                                    "--json").stdout)
+    ours = panhead.infer(recording, study)
+    assert ours == theirs
+    assert len(ours["sections"]) >= 1 and len(ours["arms"]) >= 1
+    # Renamed columns and the line's supports: as `--column` and `--supports` give them.
+    supports = [0.0, 55.0, 110.0, 165.0, 220.0]
+    (tmp_path / "supports.txt").write_text("\n".join(map(str, supports)) + "\n")
+    theirs = json.loads(panhead_cli("infer", "--models", study, "--recording", recording,
+                                    "--column", "t_s=t_s", "--supports",
+                                    tmp_path / "supports.txt", "--json").stdout)
+    named = panhead.infer(recording, study, columns={"t_s": "t_s"}, supports=supports)
+    assert named == theirs and named != ours
+    assert [a["support_m"] for a in named["arms"]] == [55.0, 110.0, 165.0]
+    with pytest.raises(ValueError, match="column"):
+        panhead.infer(recording, study, columns={"speed": "v"})
+    with pytest.raises((ValueError, OSError)):
+        panhead.infer(recording, tmp_path / "no-study")

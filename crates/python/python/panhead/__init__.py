@@ -17,6 +17,7 @@ from ._panhead import (
     MAX_SAMPLES,
     __version__,
     cwt,
+    infer as _infer,
     rt_stag,
     sawp,
     simulate as _simulate,
@@ -30,11 +31,32 @@ __all__ = [
     "cwt",
     "dataset",
     "features",
+    "infer",
     "rt_stag",
     "sawp",
     "simulate",
     "window_means",
 ]
+
+
+def infer(recording, models, *, columns=None, supports=None):
+    """Diagnoses a recording with the models of a finished ``panhead reproduce`` folder;
+    the dict ``panhead infer --json`` prints.
+
+    ``recording`` is a CSV, Parquet or ``.npy`` file (with its JSON sidecar) in the format
+    of docs/recordings.md; ``columns`` renames its columns (``{"t_s": "time"}``);
+    ``supports`` (m) gives the line's support positions. Keys: ``sections`` (per section
+    the estimated ``st_amp_m`` and ``st_ct_m`` with their CV RMSE and 95 % intervals) and
+    ``arms`` (per detected steady arm ``p_faulty`` and the F1/F2 decisions), with the
+    recording's ``samples`` and ``sampling_hz``.
+    """
+    import os
+
+    import numpy as np
+
+    if supports is not None:
+        supports = np.ascontiguousarray(supports, dtype=np.float64)
+    return _infer(os.fspath(recording), os.fspath(models), columns=columns, supports=supports)
 
 
 def simulate(speed_kmh=None, *, scenario=None, seed=None, index=0, config=None,

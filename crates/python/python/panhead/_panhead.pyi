@@ -62,3 +62,7 @@ def generate(out: Union[str, PathLike[str]], scenario: Scenario, speed_kmh: floa
              count: int, *, seed: int = 1, threads: Optional[int] = None,
              keep_signals: bool = False,
              progress: Optional[Callable[[int, int], Any]] = None) -> dict[str, Any]: ...
+
+def infer(recording: Union[str, PathLike[str]], models: Union[str, PathLike[str]], *,
+          columns: Optional[Mapping[str, str]] = None,
+          supports: Optional[Array] = None) -> dict[str, Any]: ...

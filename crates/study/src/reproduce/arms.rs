@@ -15,7 +15,7 @@ use panhead_ml::{
 };
 use serde::{Deserialize, Serialize};
 
-use crate::error::CliError;
+use crate::error::StudyError;
 
 /// The coverage the interval is calibrated for.
 pub const COVERAGE: f64 = 0.9;
@@ -76,7 +76,7 @@ pub(crate) struct ArmRows {
     pub folder_rows: Vec<usize>,
 }
 
-pub(crate) fn arm_rows(dirs: &[&Path], span: f64) -> Result<ArmRows, CliError> {
+pub(crate) fn arm_rows(dirs: &[&Path], span: f64) -> Result<ArmRows, StudyError> {
     let mut rows = ArmRows {
         values: Vec::new(),
         deviation: Vec::new(),
@@ -91,7 +91,7 @@ pub(crate) fn arm_rows(dirs: &[&Path], span: f64) -> Result<ArmRows, CliError> {
             let mut arms = Vec::with_capacity(r.table4.len());
             for t in &r.table4 {
                 let truth = r.arms.get(t.arm).ok_or_else(|| {
-                    CliError::Usage(format!(
+                    StudyError::Usage(format!(
                         "run {}: a Table 4 row names arm {} of {}",
                         r.conditions.index,
                         t.arm,
@@ -99,7 +99,7 @@ pub(crate) fn arm_rows(dirs: &[&Path], span: f64) -> Result<ArmRows, CliError> {
                     ))
                 })?;
                 if t.features.len() != width {
-                    return Err(CliError::Usage(format!(
+                    return Err(StudyError::Usage(format!(
                         "run {}: a Table 4 row of {} features, {width} expected (a dataset \
                          made before the deviation columns)",
                         r.conditions.index,
@@ -214,10 +214,10 @@ pub const CEILING_DRAWS: usize = 20;
 
 /// [`Ceiling`] of the Scenario 2 folder `sc2` given `M_y`'s out-of-fold predictions on
 /// its arms (in [`arm_rows`]' order).
-pub fn ceiling(sc2: &Path, span: f64, oof: &[f64], seed: u64) -> Result<Ceiling, CliError> {
+pub fn ceiling(sc2: &Path, span: f64, oof: &[f64], seed: u64) -> Result<Ceiling, StudyError> {
     let rows = arm_rows(&[sc2], span)?;
     if oof.len() != rows.deviation.len() {
-        return Err(CliError::Usage(format!(
+        return Err(StudyError::Usage(format!(
             "{}: {} arms against {} out-of-fold predictions of M_y",
             sc2.display(),
             rows.deviation.len(),
@@ -245,7 +245,7 @@ pub fn train(
     params: &AutoMlParams,
     resamples: usize,
     model_path: &Path,
-) -> Result<ArmOutcome, CliError> {
+) -> Result<ArmOutcome, StudyError> {
     let names = feature_names();
     let rows = arm_rows(train, span)?;
     let folder_rows = rows.folder_rows;

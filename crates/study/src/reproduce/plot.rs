@@ -8,7 +8,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::Serialize;
 
-use crate::error::CliError;
+use crate::error::StudyError;
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Serialize)]
@@ -106,7 +106,7 @@ fn font_bytes() -> Option<Vec<u8>> {
 }
 
 /// Registers the figures' font once; an error says how to provide one.
-pub fn register_font() -> Result<(), CliError> {
+pub fn register_font() -> Result<(), StudyError> {
     static DONE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     let ok = *DONE.get_or_init(|| match font_bytes() {
         Some(bytes) => {
@@ -118,7 +118,7 @@ pub fn register_font() -> Result<(), CliError> {
     if ok {
         Ok(())
     } else {
-        Err(CliError::Usage(
+        Err(StudyError::Usage(
             "figures need a TrueType font for their text and none was found: install one \
              (Debian: fonts-dejavu-core) or set PANHEAD_FONT to a .ttf file"
                 .into(),
@@ -128,13 +128,13 @@ pub fn register_font() -> Result<(), CliError> {
 
 /// Writes `figure` as `dir/NAME.svg` and `dir/NAME.png` (each through a temporary name);
 /// returns the two paths.
-pub fn write(figure: &Figure, dir: &Path) -> Result<[PathBuf; 2], CliError> {
+pub fn write(figure: &Figure, dir: &Path) -> Result<[PathBuf; 2], StudyError> {
     register_font()?;
     let (w, h) = (
         figure.panel_size.0 * figure.grid.1 as u32,
         figure.panel_size.1 * figure.grid.0 as u32,
     );
-    let fail = |path: &Path, e: String| CliError::Input {
+    let fail = |path: &Path, e: String| StudyError::Input {
         path: path.to_path_buf(),
         line: 0,
         message: format!("figure could not be drawn: {e}"),
@@ -154,7 +154,7 @@ pub fn write(figure: &Figure, dir: &Path) -> Result<[PathBuf; 2], CliError> {
     )
     .map_err(|e| fail(&png, e))?;
     for (tmp, path) in [(&tmp_svg, &svg), (&tmp_png, &png)] {
-        std::fs::rename(tmp, path).map_err(|source| CliError::Io {
+        std::fs::rename(tmp, path).map_err(|source| StudyError::Io {
             path: path.clone(),
             source,
         })?;

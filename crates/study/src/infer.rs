@@ -11,7 +11,6 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use clap::Args;
 use panhead_datasets::diagnosis::{recording_sections, RecordingSection, SectionLayout};
 use panhead_datasets::table::{Column, Table};
 use panhead_datasets::{table3_names, table4_feature_names, Recording, RecordingColumns};
@@ -19,7 +18,7 @@ use panhead_features::Extremum;
 use panhead_ml::{Features, Task, TrainedModel};
 use serde::Serialize;
 
-use crate::error::{read_text, CliError};
+use crate::error::{read_text, StudyError};
 use crate::output::{write_file, Out};
 use crate::reproduce::arms::{self, ArmOutcome};
 use crate::reproduce::profile::Profile;
@@ -28,35 +27,36 @@ use crate::reproduce::{ClassifierOutcome, RegressionOutcome};
 /// Format tag of the JSON output.
 pub const FORMAT: &str = "panhead-infer/1";
 
-/// `panhead infer`.
-#[derive(Debug, Args)]
-pub struct InferArgs {
+/// Options of `panhead infer` (its flags with the `cli` feature).
+#[derive(Debug, Clone, Default)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
+pub struct InferOptions {
     /// A folder made by `panhead reproduce` (its `profile.json` and `models/`).
-    #[arg(long)]
+    #[cfg_attr(feature = "cli", arg(long))]
     pub models: PathBuf,
     /// The recording: CSV (header row), Parquet, or a 2-D `.npy` with a `FILE.json`
     /// sidecar naming its columns. Columns `t_s`, `x_m` or `speed_kmh`,
     /// `acc_leading_right`, `acc_leading_left`, `acc_trailing_right`,
     /// `acc_trailing_left` (see docs/recordings.md).
-    #[arg(long)]
+    #[cfg_attr(feature = "cli", arg(long))]
     pub recording: PathBuf,
     /// Support positions along the line (m), one per line, when the line's survey is
     /// known: sections then start half a span past a support and each arm is named by
     /// its nearest support. Replaces the sidecar's `supports_m`.
-    #[arg(long)]
+    #[cfg_attr(feature = "cli", arg(long))]
     pub supports: Option<PathBuf>,
     /// A column's name in the file, as `KEY=NAME` (e.g. `t_s=time`); repeatable.
-    #[arg(long = "column", value_name = "KEY=NAME")]
+    #[cfg_attr(feature = "cli", arg(long = "column", value_name = "KEY=NAME"))]
     pub columns: Vec<String>,
     /// Print JSON: `{format, recording, samples, sampling_hz, models, sections: [{from_m,
     /// to_m, mean_speed_kmh, model_speed_kmh, st_amp_m, st_amp_cv_rmse_m, st_amp_ci95_m,
     /// st_ct_m, st_ct_cv_rmse_m, st_ct_ci95_m, arms}], arms: [{section, x_m, kind,
     /// support_m, p_faulty, f1_threshold, f2_threshold, faulty_f1, faulty_f2}]}`.
-    #[arg(long)]
+    #[cfg_attr(feature = "cli", arg(long))]
     pub json: bool,
     /// Also write the result: JSON when FILE ends in `.json`, else CSV, the sections to
     /// FILE and the arms beside it (`diag.csv` → `diag.arms.csv`).
-    #[arg(long)]
+    #[cfg_attr(feature = "cli", arg(long))]
     pub out: Option<PathBuf>,
 }
 
@@ -148,22 +148,22 @@ struct SpeedModels {
     my: Option<(TrainedModel, f64)>,
 }
 
-fn input(path: &Path, message: impl Into<String>) -> CliError {
-    CliError::Input {
+fn input(path: &Path, message: impl Into<String>) -> StudyError {
+    StudyError::Input {
         path: path.to_path_buf(),
         line: 0,
         message: message.into(),
     }
 }
 
-fn read_json<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Result<T, CliError> {
+fn read_json<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Result<T, StudyError> {
     let text = read_text(path)?;
     serde_json::from_str(&text).map_err(|e| input(path, format!("not {what}: {e}")))
 }
 
-fn load_speed(models: &Path, speed: f64) -> Result<SpeedModels, CliError> {
+fn load_speed(models: &Path, speed: f64) -> Result<SpeedModels, StudyError> {
     let key = format!("{speed}");
-    let model = |name: &str| -> Result<TrainedModel, CliError> {
+    let model = |name: &str| -> Result<TrainedModel, StudyError> {
         let path = models.join(format!("{name}_{key}.model.json"));
         // The file's name says what it must predict; the model says what it does.
         let (target, task) = match name {
@@ -192,7 +192,7 @@ fn load_speed(models: &Path, speed: f64) -> Result<SpeedModels, CliError> {
         Ok(m)
     };
     let outcome = |name: &str| models.join(format!("{name}_{key}.outcome.json"));
-    let rmse = |name: &str| -> Result<f64, CliError> {
+    let rmse = |name: &str| -> Result<f64, StudyError> {
         let o: RegressionOutcome = read_json(&outcome(name), "a reproduce regression outcome")?;
         o.cv.regression
             .map(|m| m.rmse)
@@ -222,7 +222,7 @@ fn features_for(
     names: &[String],
     rows: &[Vec<f64>],
     path: &Path,
-) -> Result<Features, CliError> {
+) -> Result<Features, StudyError> {
     let index: BTreeMap<&str, usize> = names
         .iter()
         .enumerate()
@@ -256,13 +256,13 @@ fn predict_one(
     names: &[String],
     row: &[f64],
     path: &Path,
-) -> Result<f64, CliError> {
+) -> Result<f64, StudyError> {
     let x = features_for(model, names, &[row.to_vec()], path)?;
     Ok(model.predict(&x)?[0])
 }
 
 /// The models folder: `DIR/models` of a reproduce folder.
-fn models_dir(dir: &Path) -> Result<(Profile, PathBuf), CliError> {
+fn models_dir(dir: &Path) -> Result<(Profile, PathBuf), StudyError> {
     let profile_path = dir.join("profile.json");
     if !profile_path.exists() {
         return Err(input(
@@ -281,7 +281,7 @@ pub fn diagnose(
     recording: &Path,
     columns: &RecordingColumns,
     supports: Option<Vec<f64>>,
-) -> Result<Diagnosis, CliError> {
+) -> Result<Diagnosis, StudyError> {
     let (profile, dir) = models_dir(models)?;
     let setup = &profile.setup;
     let rec = Recording::read(recording, columns, supports)?;
@@ -347,7 +347,7 @@ fn arms(
     supports: &[f64],
     span: f64,
     path: &Path,
-) -> Result<Vec<ArmEstimate>, CliError> {
+) -> Result<Vec<ArmEstimate>, StudyError> {
     let rows = section.arm_rows(amp, ct)?;
     if rows.is_empty() {
         return Ok(Vec::new());
@@ -358,7 +358,7 @@ fn arms(
         .expect("Table 4 names the nominal position");
     let deviation =
         m.my.as_ref()
-            .map(|(model, _)| -> Result<Vec<f64>, CliError> {
+            .map(|(model, _)| -> Result<Vec<f64>, StudyError> {
                 let by_position: Vec<(f64, &[f64])> = section
                     .arms
                     .iter()
@@ -492,12 +492,12 @@ pub fn arms_path(path: &Path) -> PathBuf {
 }
 
 /// Runs `panhead infer`.
-pub fn run(args: InferArgs, out: &mut Out) -> Result<bool, CliError> {
+pub fn run(args: InferOptions, out: &mut Out) -> Result<bool, StudyError> {
     let mut columns = RecordingColumns::default();
     for c in &args.columns {
         let (key, name) = c
             .split_once('=')
-            .ok_or_else(|| CliError::Usage(format!("--column {c:?}: must be KEY=NAME")))?;
+            .ok_or_else(|| StudyError::Usage(format!("--column {c:?}: must be KEY=NAME")))?;
         columns.rename(key.trim(), name.trim())?;
     }
     if let Some(o) = &args.out {

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::plot::{self, Figure, Mark, Panel, Series};
 use super::report::PAPER;
 use super::{arms, dataset_dir, read_json, speed_key, write_json, Profile, Progress, SpeedOutcome};
-use crate::error::CliError;
+use crate::error::StudyError;
 
 /// Fig. 8's run: windowed SAWP and `Rt_stag` along the line.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -53,9 +53,9 @@ pub fn simulations(
     profile: &Profile,
     threads: usize,
     progress: &Progress,
-) -> Result<Extra, CliError> {
+) -> Result<Extra, StudyError> {
     let cache = dir.join("cache");
-    std::fs::create_dir_all(&cache).map_err(|source| CliError::Io {
+    std::fs::create_dir_all(&cache).map_err(|source| StudyError::Io {
         path: cache.clone(),
         source,
     })?;
@@ -139,9 +139,9 @@ pub fn draw_all(
     profile: &Profile,
     outcomes: &[SpeedOutcome],
     extra: &Extra,
-) -> Result<Vec<(String, String)>, CliError> {
+) -> Result<Vec<(String, String)>, StudyError> {
     let out = dir.join("figures");
-    std::fs::create_dir_all(&out).map_err(|source| CliError::Io {
+    std::fs::create_dir_all(&out).map_err(|source| StudyError::Io {
         path: out.clone(),
         source,
     })?;
@@ -253,7 +253,7 @@ fn fig08(f: &Fig08) -> Figure {
     }
 }
 
-fn fig11(dir: &Path, profile: &Profile) -> Result<Figure, CliError> {
+fn fig11(dir: &Path, profile: &Profile) -> Result<Figure, StudyError> {
     let cols = [
         "st_amp".to_string(),
         "leading_rt_rel_max_mean".to_string(),
@@ -301,7 +301,7 @@ fn arm_figures(
     dir: &Path,
     profile: &Profile,
     outcomes: &[SpeedOutcome],
-) -> Result<[Figure; 2], CliError> {
+) -> Result<[Figure; 2], StudyError> {
     let mm = 1000.0;
     let span = profile.setup.line.catenary.geometry.span_length;
     let mut panels = Vec::new();
@@ -313,7 +313,7 @@ fn arm_figures(
         let rows = arms::arm_rows(&[&sc1, &sc2], span)?;
         let oof = &o.arm_lateral.cv.leader_oof;
         if oof.len() != rows.deviation.len() {
-            return Err(CliError::Usage(format!(
+            return Err(StudyError::Usage(format!(
                 "M_y at {} km/h holds {} out-of-fold predictions for {} arms: the datasets \
                  changed after its search (remove models/my_{}.*)",
                 speed_key(o.speed_kmh),

@@ -6,7 +6,7 @@ use std::io::{self, Write};
 
 use serde::Serialize;
 
-use crate::error::CliError;
+use crate::error::StudyError;
 
 /// Buffered standard output.
 pub struct Out {
@@ -22,20 +22,20 @@ impl Out {
     }
 
     /// Writes one line.
-    pub fn line(&mut self, args: fmt::Arguments<'_>) -> Result<(), CliError> {
-        self.w.write_fmt(args).map_err(CliError::Stdout)?;
-        self.w.write_all(b"\n").map_err(CliError::Stdout)
+    pub fn line(&mut self, args: fmt::Arguments<'_>) -> Result<(), StudyError> {
+        self.w.write_fmt(args).map_err(StudyError::Stdout)?;
+        self.w.write_all(b"\n").map_err(StudyError::Stdout)
     }
 
     /// Writes `value` as pretty JSON and a newline.
-    pub fn json<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), CliError> {
+    pub fn json<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), StudyError> {
         let text = serde_json::to_string_pretty(value)?;
         self.line(format_args!("{text}"))
     }
 
     /// Flushes what is buffered.
-    pub fn flush(&mut self) -> Result<(), CliError> {
-        self.w.flush().map_err(CliError::Stdout)
+    pub fn flush(&mut self) -> Result<(), StudyError> {
+        self.w.flush().map_err(StudyError::Stdout)
     }
 }
 
@@ -55,12 +55,12 @@ pub fn note_inline(args: fmt::Arguments<'_>) {
 
 /// Writes `bytes` to `path` through a temporary name in the same folder and a rename, so
 /// an interrupted write never leaves a partial file.
-pub fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), CliError> {
+pub fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), StudyError> {
     Ok(panhead_datasets::write_atomic(path, bytes)?)
 }
 
 /// Checks before long work that `path` can be written: its folder exists and is a folder.
-pub fn check_writable(path: &std::path::Path) -> Result<(), CliError> {
+pub fn check_writable(path: &std::path::Path) -> Result<(), StudyError> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => std::path::Path::new("."),
@@ -68,7 +68,7 @@ pub fn check_writable(path: &std::path::Path) -> Result<(), CliError> {
     if dir.is_dir() {
         Ok(())
     } else {
-        Err(CliError::Io {
+        Err(StudyError::Io {
             path: path.to_path_buf(),
             source: std::io::Error::new(
                 std::io::ErrorKind::NotFound,
@@ -87,7 +87,7 @@ pub fn check_output(
     flag: &str,
     out: &std::path::Path,
     inputs: &[(&str, &std::path::Path)],
-) -> Result<(), CliError> {
+) -> Result<(), StudyError> {
     check_writable(out)?;
     let target = out.canonicalize().ok().or_else(|| {
         let name = out.file_name()?;
@@ -112,7 +112,7 @@ pub fn check_output(
             None
         };
         if let Some(how) = clash {
-            return Err(CliError::Usage(format!(
+            return Err(StudyError::Usage(format!(
                 "{flag} {} {how} the input {input_flag} {}: choose another output (nothing written)",
                 out.display(),
                 input.display()

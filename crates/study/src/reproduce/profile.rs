@@ -3,7 +3,7 @@
 use panhead_datasets::StudySetup;
 use serde::{Deserialize, Serialize};
 
-use crate::error::CliError;
+use crate::error::StudyError;
 
 /// Simulations per nominal speed of each scenario (paper Table 2: 600 / 500 / 200).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -147,12 +147,12 @@ impl Profile {
     }
 
     /// A profile by name.
-    pub fn named(name: &str) -> Result<Self, CliError> {
+    pub fn named(name: &str) -> Result<Self, StudyError> {
         match name {
             "smoke" => Ok(Self::smoke()),
             "quick" => Ok(Self::quick()),
             "paper" => Ok(Self::paper()),
-            _ => Err(CliError::Usage(format!(
+            _ => Err(StudyError::Usage(format!(
                 "--profile {name:?}: must be smoke, quick or paper (or give --config FILE)"
             ))),
         }
@@ -170,9 +170,9 @@ impl Profile {
     }
 
     /// Checks every field (the setup is checked with the scenarios).
-    pub fn validate(&self) -> Result<(), CliError> {
+    pub fn validate(&self) -> Result<(), StudyError> {
         let bad = |field: &str, value: String, allowed: &str| {
-            Err(CliError::Usage(format!(
+            Err(StudyError::Usage(format!(
                 "profile `{field}` = {value}: must be {allowed}"
             )))
         };

@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use super::{dataset_dir, Profile, SCENARIOS};
-use crate::error::CliError;
+use crate::error::StudyError;
 use crate::output::Out;
 
 /// The file that lists every published file's SHA-256.
@@ -36,14 +36,14 @@ pub struct Checksums {
     pub files: BTreeMap<String, String>,
 }
 
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> CliError + '_ {
-    move |source| CliError::Io {
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {
+    move |source| StudyError::Io {
         path: path.to_path_buf(),
         source,
     }
 }
 
-fn sha256(path: &Path) -> Result<String, CliError> {
+fn sha256(path: &Path) -> Result<String, StudyError> {
     let bytes = std::fs::read(path).map_err(io(path))?;
     Ok(Sha256::digest(&bytes)
         .iter()
@@ -53,7 +53,7 @@ fn sha256(path: &Path) -> Result<String, CliError> {
 
 /// The published files of a study folder: the profile, results, report and figures,
 /// and each dataset's manifest and tables (not the per-run records, models or caches).
-fn published(dir: &Path, profile: &Profile) -> Result<Vec<String>, CliError> {
+fn published(dir: &Path, profile: &Profile) -> Result<Vec<String>, StudyError> {
     let mut files = vec![
         "profile.json".to_string(),
         "results.json".into(),
@@ -98,7 +98,7 @@ fn scenario_counts(profile: &Profile) -> impl Iterator<Item = (&'static str, u64
 }
 
 /// Writes `checksums.json` for a finished study in `dir`.
-pub fn write_checksums(dir: &Path, profile: &Profile) -> Result<(), CliError> {
+pub fn write_checksums(dir: &Path, profile: &Profile) -> Result<(), StudyError> {
     let mut files = BTreeMap::new();
     for f in published(dir, profile)? {
         files.insert(f.clone(), sha256(&dir.join(&f))?);
@@ -118,9 +118,9 @@ struct Stored {
     rows: BTreeMap<u64, Vec<Vec<f64>>>,
 }
 
-fn read_table(path: &Path) -> Result<Stored, CliError> {
+fn read_table(path: &Path) -> Result<Stored, StudyError> {
     let text = std::fs::read_to_string(path).map_err(io(path))?;
-    let bad = |line: usize, message: String| CliError::Input {
+    let bad = |line: usize, message: String| StudyError::Input {
         path: path.to_path_buf(),
         line,
         message,
@@ -168,10 +168,10 @@ struct Published {
     table4: Stored,
 }
 
-fn read_dataset(dir: &Path, sc: &str, speed: f64) -> Result<Published, CliError> {
+fn read_dataset(dir: &Path, sc: &str, speed: f64) -> Result<Published, StudyError> {
     let d = dataset_dir(dir, sc, speed);
     let path = d.join("manifest.json");
-    let incomplete = |message: String| CliError::Input {
+    let incomplete = |message: String| StudyError::Input {
         path: path.clone(),
         line: 0,
         message,
@@ -183,7 +183,7 @@ fn read_dataset(dir: &Path, sc: &str, speed: f64) -> Result<Published, CliError>
                 "missing: the study is incomplete (run `panhead reproduce` to finish it)".into(),
             ))
         }
-        Err(source) => return Err(CliError::Io { path, source }),
+        Err(source) => return Err(StudyError::Io { path, source }),
     };
     let m = Manifest::from_json(&text)
         .map_err(|e| incomplete(format!("not a dataset manifest: {e}")))?;
@@ -260,9 +260,9 @@ pub fn verify(
     sample: usize,
     seed: u64,
     threads: usize,
-) -> Result<Verification, CliError> {
+) -> Result<Verification, StudyError> {
     let profile_path = dir.join("profile.json");
-    let not_study = |message: &str| CliError::Input {
+    let not_study = |message: &str| StudyError::Input {
         path: profile_path.clone(),
         line: 0,
         message: message.into(),
@@ -273,13 +273,13 @@ pub fn verify(
         .map_err(|e| not_study(&format!("not a reproduce profile: {e}")))?;
     let sums_path = dir.join(CHECKSUMS);
     let sums: Checksums = match std::fs::read_to_string(&sums_path) {
-        Ok(t) => serde_json::from_str(&t).map_err(|e| CliError::Input {
+        Ok(t) => serde_json::from_str(&t).map_err(|e| StudyError::Input {
             path: sums_path.clone(),
             line: 0,
             message: format!("not a checksums file: {e}"),
         })?,
         Err(_) => {
-            return Err(CliError::Input {
+            return Err(StudyError::Input {
                 path: sums_path,
                 line: 0,
                 message: "missing: the study is incomplete (`panhead reproduce` writes it last)"
@@ -288,7 +288,7 @@ pub fn verify(
         }
     };
     if sums.algorithm != "sha256" {
-        return Err(CliError::Input {
+        return Err(StudyError::Input {
             path: sums_path,
             line: 0,
             message: format!("algorithm {:?}: only \"sha256\" is known", sums.algorithm),
@@ -302,7 +302,7 @@ pub fn verify(
     }
     let total: u64 = datasets.iter().map(|d| d.spec.count).sum();
     if sample == 0 || sample as u64 > total {
-        return Err(CliError::Usage(format!(
+        return Err(StudyError::Usage(format!(
             "--sample {sample}: must be 1 to the folder's {total} simulations"
         )));
     }
@@ -406,7 +406,7 @@ pub fn verify(
 }
 
 /// Prints a verification; `true` when everything matched.
-pub fn print(v: &Verification, json: bool, out: &mut Out) -> Result<bool, CliError> {
+pub fn print(v: &Verification, json: bool, out: &mut Out) -> Result<bool, StudyError> {
     if json {
         out.json(v)?;
         return Ok(v.pass);

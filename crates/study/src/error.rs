@@ -1,10 +1,10 @@
-//! Errors of the command-line program.
+//! Errors of the study and of the commands over it.
 
 use std::path::PathBuf;
 
-/// Everything a command can fail with.
+/// Everything the study (and a command over it) can fail with.
 #[derive(Debug, thiserror::Error)]
-pub enum CliError {
+pub enum StudyError {
     /// A model rejected its input or failed.
     #[error(transparent)]
     Ocl(#[from] panhead_ocl_model::OclError),
@@ -53,8 +53,8 @@ pub enum CliError {
 }
 
 /// Reads a whole text file, naming it on error.
-pub fn read_text(path: &std::path::Path) -> Result<String, CliError> {
-    std::fs::read_to_string(path).map_err(|source| CliError::Io {
+pub fn read_text(path: &std::path::Path) -> Result<String, StudyError> {
+    std::fs::read_to_string(path).map_err(|source| StudyError::Io {
         path: path.to_path_buf(),
         source,
     })

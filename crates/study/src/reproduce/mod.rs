@@ -22,7 +22,6 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
 
-use clap::Args;
 use panhead_datasets::{generate, DatasetSpec, GenerateOptions, Manifest, Scenario};
 use panhead_ml::{
     permutation_importance, score, AutoMlParams, Confusion, CvReport, Dataset, Features,
@@ -30,43 +29,60 @@ use panhead_ml::{
 };
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 
-use crate::error::{read_text, CliError};
+use crate::error::{read_text, StudyError};
 use crate::output::{write_file, Out};
 pub use profile::Profile;
 
-/// Options of `panhead reproduce`.
-#[derive(Debug, Args)]
-pub struct ReproduceArgs {
+/// Options of `panhead reproduce` (its flags with the `cli` feature).
+#[derive(Debug, Clone)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
+pub struct ReproduceOptions {
     /// `smoke` (a few simulations per speed, minutes), `quick` (a tenth of the paper's) or
     /// `paper` (3,900 simulations, the paper's model budget).
-    #[arg(long, default_value = "smoke")]
-    profile: String,
+    #[cfg_attr(feature = "cli", arg(long, default_value = "smoke"))]
+    pub profile: String,
     /// A profile from a TOML file instead: `name`, `seed`, `speeds_kmh`, `[runs] sc1 sc2
     /// sc3`, `folds`, `[models] regression classification`, `importance_repeats`,
     /// `sweep_speeds_kmh`, `[setup]` (as in a scenario); missing keys take `smoke`'s.
-    #[arg(long, conflicts_with = "profile")]
-    config: Option<PathBuf>,
+    #[cfg_attr(feature = "cli", arg(long, conflicts_with = "profile"))]
+    pub config: Option<PathBuf>,
     /// Output folder (default `reproduce-<profile>`); a rerun reuses what it holds.
-    #[arg(long)]
-    out: Option<PathBuf>,
+    #[cfg_attr(feature = "cli", arg(long))]
+    pub out: Option<PathBuf>,
     /// Worker threads (default: all cores).
-    #[arg(long)]
-    threads: Option<usize>,
+    #[cfg_attr(feature = "cli", arg(long))]
+    pub threads: Option<usize>,
     /// Check the finished study folder DIR instead of making one: its files against its
     /// `checksums.json`, and `--sample` of its simulations run again against its rows.
     /// Exit 0 when all match, 1 on a mismatch, 2 when DIR is not a complete study.
-    #[arg(long, value_name = "DIR")]
-    verify: Option<PathBuf>,
+    #[cfg_attr(feature = "cli", arg(long, value_name = "DIR"))]
+    pub verify: Option<PathBuf>,
     /// With `--verify`: simulations to run again, spread over every dataset (default 20).
-    #[arg(long, requires = "verify")]
-    sample: Option<usize>,
+    #[cfg_attr(feature = "cli", arg(long, requires = "verify"))]
+    pub sample: Option<usize>,
     /// With `--verify`: seed of the sample (default 1).
-    #[arg(long, requires = "verify")]
-    seed: Option<u64>,
+    #[cfg_attr(feature = "cli", arg(long, requires = "verify"))]
+    pub seed: Option<u64>,
     /// With `--verify`: print `{dir, files: [{file, status}], runs: [{dataset, run,
     /// max_rel_diff, pass}], pass}` as JSON.
-    #[arg(long, requires = "verify")]
-    json: bool,
+    #[cfg_attr(feature = "cli", arg(long, requires = "verify"))]
+    pub json: bool,
+}
+
+impl Default for ReproduceOptions {
+    /// The `smoke` profile in `reproduce-smoke`, all cores.
+    fn default() -> Self {
+        Self {
+            profile: "smoke".into(),
+            config: None,
+            out: None,
+            threads: None,
+            verify: None,
+            sample: None,
+            seed: None,
+            json: false,
+        }
+    }
 }
 
 /// The scenarios of the study, in order.
@@ -202,9 +218,9 @@ fn speed_key(v: f64) -> String {
 }
 
 /// Runs `panhead reproduce`.
-pub fn run(args: ReproduceArgs, out: &mut Out) -> Result<bool, CliError> {
+pub fn run(args: ReproduceOptions, out: &mut Out) -> Result<bool, StudyError> {
     if let Some(dir) = &args.verify {
-        let threads = crate::data::threads(args.threads)?;
+        let threads = crate::options::threads(args.threads)?;
         let v = verify::verify(
             dir,
             args.sample.unwrap_or(20),
@@ -216,7 +232,7 @@ pub fn run(args: ReproduceArgs, out: &mut Out) -> Result<bool, CliError> {
     let t0 = Instant::now();
     let profile = match &args.config {
         Some(path) => {
-            toml::from_str::<Profile>(&read_text(path)?).map_err(|e| CliError::Input {
+            toml::from_str::<Profile>(&read_text(path)?).map_err(|e| StudyError::Input {
                 path: path.clone(),
                 line: 0,
                 message: e.to_string(),
@@ -225,7 +241,7 @@ pub fn run(args: ReproduceArgs, out: &mut Out) -> Result<bool, CliError> {
         None => Profile::named(&args.profile)?,
     };
     profile.validate()?;
-    let threads = crate::data::threads(args.threads)?;
+    let threads = crate::options::threads(args.threads)?;
     let dir = args
         .out
         .unwrap_or_else(|| PathBuf::from(format!("reproduce-{}", profile.name)));
@@ -247,7 +263,7 @@ pub fn run(args: ReproduceArgs, out: &mut Out) -> Result<bool, CliError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .map_err(|e| CliError::Usage(format!("thread pool: {e}")))?;
+        .map_err(|e| StudyError::Usage(format!("thread pool: {e}")))?;
     let mut outcomes = Vec::new();
     for &speed in &profile.speeds_kmh {
         outcomes.push(pool.install(|| models(&dir, &profile, speed, &progress))?);
@@ -258,7 +274,7 @@ pub fn run(args: ReproduceArgs, out: &mut Out) -> Result<bool, CliError> {
     let t = Instant::now();
     let extra = figures::simulations(&dir, &profile, threads, &progress)?;
     timings.figures = t.elapsed().as_secs_f64();
-    let write_results = |timings: &mut Timings| -> Result<(), CliError> {
+    let write_results = |timings: &mut Timings| -> Result<(), StudyError> {
         timings.total = t0.elapsed().as_secs_f64();
         let results = report::results_json(&profile, &outcomes, timings);
         write_file(
@@ -283,21 +299,21 @@ pub fn run(args: ReproduceArgs, out: &mut Out) -> Result<bool, CliError> {
 }
 
 /// Makes `dir` this profile's, or checks that it already is.
-fn claim(dir: &Path, profile: &Profile) -> Result<(), CliError> {
+fn claim(dir: &Path, profile: &Profile) -> Result<(), StudyError> {
     let path = dir.join("profile.json");
-    std::fs::create_dir_all(dir).map_err(|source| CliError::Io {
+    std::fs::create_dir_all(dir).map_err(|source| StudyError::Io {
         path: dir.to_path_buf(),
         source,
     })?;
     match std::fs::read_to_string(&path) {
         Ok(text) => {
-            let found = Profile::from_json(&text).map_err(|e| CliError::Input {
+            let found = Profile::from_json(&text).map_err(|e| StudyError::Input {
                 path: path.clone(),
                 line: 0,
                 message: format!("not a reproduce profile: {e}"),
             })?;
             if &found != profile {
-                return Err(CliError::Input {
+                return Err(StudyError::Input {
                     path,
                     line: 0,
                     message: format!(
@@ -314,7 +330,7 @@ fn claim(dir: &Path, profile: &Profile) -> Result<(), CliError> {
             &path,
             format!("{}\n", serde_json::to_string_pretty(profile)?).as_bytes(),
         ),
-        Err(source) => Err(CliError::Io { path, source }),
+        Err(source) => Err(StudyError::Io { path, source }),
     }
 }
 
@@ -330,7 +346,7 @@ fn datasets(
     profile: &Profile,
     threads: usize,
     progress: &Progress,
-) -> Result<Vec<[Manifest; 3]>, CliError> {
+) -> Result<Vec<[Manifest; 3]>, StudyError> {
     let total = profile.simulations();
     // A run's cost is about its simulated time, i.e. 1/speed: the ETA weighs runs so.
     let work_total: f64 = profile
@@ -392,24 +408,24 @@ fn datasets(
 }
 
 /// Reads `path` as JSON, or `None` when it does not exist.
-fn read_json<T: DeserializeOwned>(path: &Path) -> Result<Option<T>, CliError> {
+fn read_json<T: DeserializeOwned>(path: &Path) -> Result<Option<T>, StudyError> {
     match std::fs::read_to_string(path) {
         Ok(text) => serde_json::from_str(&text)
             .map(Some)
-            .map_err(|e| CliError::Input {
+            .map_err(|e| StudyError::Input {
                 path: path.to_path_buf(),
                 line: 0,
                 message: format!("{e}; remove it to recompute"),
             }),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-        Err(source) => Err(CliError::Io {
+        Err(source) => Err(StudyError::Io {
             path: path.to_path_buf(),
             source,
         }),
     }
 }
 
-fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), CliError> {
+fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), StudyError> {
     write_file(path, serde_json::to_string(value)?.as_bytes())
 }
 
@@ -420,7 +436,7 @@ fn table(
     target: &str,
     task: Task,
     ignore: &[&str],
-) -> Result<Dataset, CliError> {
+) -> Result<Dataset, StudyError> {
     let ignore: Vec<String> = ignore.iter().map(|s| s.to_string()).collect();
     Ok(Dataset::from_csv_ignoring(
         &dir.join(file),
@@ -438,8 +454,8 @@ fn cached<T: Serialize + DeserializeOwned>(
     name: &str,
     key: &str,
     progress: &Progress,
-    make: impl FnOnce(&Path) -> Result<T, CliError>,
-) -> Result<T, CliError> {
+    make: impl FnOnce(&Path) -> Result<T, StudyError>,
+) -> Result<T, StudyError> {
     let outcome_path = models.join(format!("{name}_{key}.outcome.json"));
     let model_path = models.join(format!("{name}_{key}.model.json"));
     if model_path.exists() {
@@ -459,9 +475,9 @@ fn models(
     profile: &Profile,
     speed: f64,
     progress: &Progress,
-) -> Result<SpeedOutcome, CliError> {
+) -> Result<SpeedOutcome, StudyError> {
     let models = dir.join("models");
-    std::fs::create_dir_all(&models).map_err(|source| CliError::Io {
+    std::fs::create_dir_all(&models).map_err(|source| StudyError::Io {
         path: models.clone(),
         source,
     })?;
@@ -578,9 +594,14 @@ fn models(
 
 /// `x` with the column `name` appended: one value per row of dataset folder `dir`'s
 /// Table 4 (the same runs in the same order), or an error naming the folder.
-fn with_column(x: &Features, name: &str, values: &[f64], dir: &Path) -> Result<Features, CliError> {
+fn with_column(
+    x: &Features,
+    name: &str,
+    values: &[f64],
+    dir: &Path,
+) -> Result<Features, StudyError> {
     if values.len() != x.rows() {
-        return Err(CliError::Usage(format!(
+        return Err(StudyError::Usage(format!(
             "{}: {} Table 4 rows but {} of `M_y` ({name}); delete the folder's models to retrain",
             dir.display(),
             x.rows(),
@@ -605,7 +626,7 @@ fn classifier(
     profile: &Profile,
     resamples: usize,
     my: Option<&[f64]>,
-) -> Result<ClassifierOutcome, CliError> {
+) -> Result<ClassifierOutcome, StudyError> {
     let c = cv.classification.as_ref().expect("a classification report");
     let (t1, t2) = (c.f1.threshold, c.f2.threshold);
     // Scenario 3's rows as they are, whatever classes they hold.

@@ -3,10 +3,10 @@
 
 use std::path::Path;
 
-use crate::error::CliError;
+use crate::error::StudyError;
 
-fn bad(path: &Path, line: usize, message: impl Into<String>) -> CliError {
-    CliError::Input {
+fn bad(path: &Path, line: usize, message: impl Into<String>) -> StudyError {
+    StudyError::Input {
         path: path.to_path_buf(),
         line,
         message: message.into(),
@@ -18,8 +18,8 @@ const NPY_MAGIC: &[u8] = b"\x93NUMPY";
 /// Reads a signal: `.npy` (float64 or float32, 1-D or one column) by its magic bytes or
 /// extension, otherwise text with one number per line (blank lines ignored; a single CSV
 /// column).
-pub fn read_signal(path: &Path) -> Result<Vec<f64>, CliError> {
-    let io = |source| CliError::Io {
+pub fn read_signal(path: &Path) -> Result<Vec<f64>, StudyError> {
+    let io = |source| StudyError::Io {
         path: path.to_path_buf(),
         source,
     };
@@ -68,7 +68,7 @@ pub fn read_signal(path: &Path) -> Result<Vec<f64>, CliError> {
 /// (or row) of a 2-D array, C or Fortran order, native byte order. The file's bytes are
 /// viewed in place, so a header that claims more data than the file holds is refused
 /// before any allocation.
-fn read_npy(path: &Path, bytes: &[u8]) -> Result<Vec<f64>, CliError> {
+fn read_npy(path: &Path, bytes: &[u8]) -> Result<Vec<f64>, StudyError> {
     let columns = panhead_datasets::recording::npy_columns(bytes).map_err(|why| {
         bad(
             path,
@@ -100,7 +100,7 @@ fn read_npy(path: &Path, bytes: &[u8]) -> Result<Vec<f64>, CliError> {
 }
 
 /// Writes one value per line.
-pub fn write_column(path: &Path, values: &[f64]) -> Result<(), CliError> {
+pub fn write_column(path: &Path, values: &[f64]) -> Result<(), StudyError> {
     let mut text = String::with_capacity(values.len() * 20);
     for v in values {
         text.push_str(&format!("{v}\n"));

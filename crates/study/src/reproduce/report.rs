@@ -8,7 +8,7 @@ use serde_json::{json, Map, Value};
 
 use super::arms::{ArmOutcome, Ceiling};
 use super::{speed_key, ClassifierOutcome, Profile, SpeedOutcome, Timings};
-use crate::error::CliError;
+use crate::error::StudyError;
 use crate::output::Out;
 
 /// A regressor's CV RMSE at one speed: `(speed, RMSE mm, CI95 low, high)`; `None` where
@@ -504,7 +504,7 @@ pub fn summary(
     t: &Timings,
     dir: &Path,
     out: &mut Out,
-) -> Result<(), CliError> {
+) -> Result<(), StudyError> {
     let mm = 1000.0;
     out.line(format_args!(
         "panhead reproduce, profile {}: {} simulations, {:.0} s",
