@@ -212,3 +212,17 @@ def test_infer_gives_the_diagnosis_of_panhead_infer(panhead_cli, tmp_path):
         panhead.infer(recording, study, columns={"speed": "v"})
     with pytest.raises((ValueError, OSError)):
         panhead.infer(recording, tmp_path / "no-study")
+
+
+def test_ctrl_c_returns_from_a_long_simulation_at_once():
+    # The paper's 14-span line at 100 km/h: seconds of work; the interrupt returns within
+    # a tick (50 ms) and leaves the run to finish unseen on its worker thread.
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    t0 = time.monotonic()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            panhead.simulate(100)
+    finally:
+        timer.cancel()
+    assert time.monotonic() - t0 < 1.5
