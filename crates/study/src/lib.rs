@@ -1,6 +1,7 @@
 //! # panhead-study
 //!
-//! The paper's study as a library (Blanco et al. 2022, §§4–6): [`reproduce`] makes the
+//! The paper's study as a library (Blanco et al. 2022, §§4–6): [`reproduce`]'s
+//! [`Study`](reproduce::Study) (`Study::from_profile(profile, dir)?.run()?`) makes the
 //! datasets of Table 2, searches the stagger regressors (`M_St_amp`, `M_St_ct`), the
 //! faulty steady-arm classifier (`M_SA`) and the per-arm lateral model (`M_y`), scores
 //! them by CV and on Scenario 3, draws the paper's figures and writes `report.md` and
@@ -14,7 +15,9 @@
 //!   the folder holds, and results depend neither on threads nor on resume points.
 //! - Errors are [`StudyError`]: each names the file or option and what is wrong.
 //!
-//! ## Example
+//! ## Examples
+//! A small study: `cargo run --release -p panhead-study --example small_study`. A
+//! recording diagnosed with a finished study's models:
 //! ```no_run
 //! use panhead_study::infer::diagnose;
 //! use panhead_datasets::RecordingColumns;

@@ -229,7 +229,6 @@ pub fn run(args: ReproduceOptions, out: &mut Out) -> Result<bool, StudyError> {
         )?;
         return verify::print(&v, args.json, out);
     }
-    let t0 = Instant::now();
     let profile = match &args.config {
         Some(path) => {
             toml::from_str::<Profile>(&read_text(path)?).map_err(|e| StudyError::Input {
@@ -240,62 +239,138 @@ pub fn run(args: ReproduceOptions, out: &mut Out) -> Result<bool, StudyError> {
         }
         None => Profile::named(&args.profile)?,
     };
-    profile.validate()?;
-    let threads = crate::options::threads(args.threads)?;
     let dir = args
         .out
         .unwrap_or_else(|| PathBuf::from(format!("reproduce-{}", profile.name)));
-    claim(&dir, &profile)?;
-    let progress = Progress::new();
-    progress.stage(&format!(
-        "profile {}: {} simulations in {}, {threads} threads",
-        profile.name,
-        profile.simulations(),
-        dir.display()
-    ));
-    let mut timings = Timings::default();
-
-    let t = Instant::now();
-    let manifests = datasets(&dir, &profile, threads, &progress)?;
-    timings.datasets = t.elapsed().as_secs_f64();
-
-    let t = Instant::now();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| StudyError::Usage(format!("thread pool: {e}")))?;
-    let mut outcomes = Vec::new();
-    for &speed in &profile.speeds_kmh {
-        outcomes.push(pool.install(|| models(&dir, &profile, speed, &progress))?);
+    let study = Study::from_profile(profile, dir)?.threads(args.threads)?;
+    let done = study.run()?;
+    report::summary(
+        &study.profile,
+        &done.outcomes,
+        &done.timings,
+        &study.dir,
+        out,
+    )?;
+    match done.figure_error {
+        Some(e) => Err(e),
+        None => Ok(true),
     }
-    timings.models = t.elapsed().as_secs_f64();
+}
 
-    // The numbers first: a figure that cannot be drawn loses none of them.
-    let t = Instant::now();
-    let extra = figures::simulations(&dir, &profile, threads, &progress)?;
-    timings.figures = t.elapsed().as_secs_f64();
-    let write_results = |timings: &mut Timings| -> Result<(), StudyError> {
-        timings.total = t0.elapsed().as_secs_f64();
-        let results = report::results_json(&profile, &outcomes, timings);
-        write_file(
-            &dir.join("results.json"),
-            format!("{}\n", serde_json::to_string_pretty(&results)?).as_bytes(),
-        )
-    };
-    write_results(&mut timings)?;
-    let t = Instant::now();
-    progress.stage("figures");
-    let drawn = figures::draw_all(&dir, &profile, &outcomes, &extra);
-    timings.figures += t.elapsed().as_secs_f64();
-    write_results(&mut timings)?;
-    let figures_list = drawn.as_ref().map(|v| v.as_slice()).unwrap_or(&[]);
-    let text = report::markdown(&profile, &outcomes, &manifests, &timings, figures_list);
-    write_file(&dir.join("report.md"), text.as_bytes())?;
-    // Last, so that a folder with checksums is a finished study (`--verify`).
-    verify::write_checksums(&dir, &profile)?;
-    report::summary(&profile, &outcomes, &timings, &dir, out)?;
-    drawn?;
-    Ok(true)
+/// A study: a profile and the folder it lives in (layout above).
+///
+/// ```no_run
+/// use panhead_study::reproduce::{Profile, Study};
+///
+/// # fn main() -> Result<(), panhead_study::StudyError> {
+/// let study = Study::from_profile(Profile::named("smoke")?, "reproduce-smoke")?.threads(Some(2))?;
+/// let done = study.run()?;
+/// for o in &done.outcomes {
+///     let rmse = o.st_amp.cv.regression.as_ref().map_or(f64::NAN, |m| m.rmse);
+///     println!("{} km/h: St_amp CV RMSE {:.2} mm ({})", o.speed_kmh, 1e3 * rmse, o.st_amp.cv.leader);
+/// }
+/// # Ok(())
+/// # }
+/// ```
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// What to make.
+    pub profile: Profile,
+    /// Where: made or resumed (a folder of another profile is refused).
+    pub dir: PathBuf,
+    /// Worker threads (default: every core).
+    pub threads: usize,
+}
+
+/// What [`Study::run`] made: each speed's outcomes and each stage's time. The files are
+/// in the study's folder.
+#[derive(Debug)]
+pub struct StudyDone {
+    /// Everything measured, per speed in the profile's order.
+    pub outcomes: Vec<SpeedOutcome>,
+    /// Wall-clock seconds of each stage.
+    pub timings: Timings,
+    /// A figure that could not be drawn (every number, `results.json` and `report.md`
+    /// are written regardless).
+    pub figure_error: Option<StudyError>,
+}
+
+impl Study {
+    /// A checked profile in `dir`, on every core.
+    pub fn from_profile(profile: Profile, dir: impl Into<PathBuf>) -> Result<Self, StudyError> {
+        profile.validate()?;
+        Ok(Self {
+            profile,
+            dir: dir.into(),
+            threads: crate::options::threads(None)?,
+        })
+    }
+
+    /// The same study on `threads` worker threads (`None`: every core; 0 is refused).
+    pub fn threads(mut self, threads: Option<usize>) -> Result<Self, StudyError> {
+        self.threads = crate::options::threads(threads)?;
+        Ok(self)
+    }
+
+    /// Makes (or resumes) every stage: the datasets, the models, the figures,
+    /// `results.json`, `report.md` and last `checksums.json`. Progress goes to stderr.
+    pub fn run(&self) -> Result<StudyDone, StudyError> {
+        let (profile, dir, threads) = (&self.profile, &self.dir, self.threads);
+        let t0 = Instant::now();
+        claim(dir, profile)?;
+        let progress = Progress::new();
+        progress.stage(&format!(
+            "profile {}: {} simulations in {}, {threads} threads",
+            profile.name,
+            profile.simulations(),
+            dir.display()
+        ));
+        let mut timings = Timings::default();
+
+        let t = Instant::now();
+        let manifests = datasets(dir, profile, threads, &progress)?;
+        timings.datasets = t.elapsed().as_secs_f64();
+
+        let t = Instant::now();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| StudyError::Usage(format!("thread pool: {e}")))?;
+        let mut outcomes = Vec::new();
+        for &speed in &profile.speeds_kmh {
+            outcomes.push(pool.install(|| models(dir, profile, speed, &progress))?);
+        }
+        timings.models = t.elapsed().as_secs_f64();
+
+        // The numbers first: a figure that cannot be drawn loses none of them.
+        let t = Instant::now();
+        let extra = figures::simulations(dir, profile, threads, &progress)?;
+        timings.figures = t.elapsed().as_secs_f64();
+        let write_results = |timings: &mut Timings| -> Result<(), StudyError> {
+            timings.total = t0.elapsed().as_secs_f64();
+            let results = report::results_json(profile, &outcomes, timings);
+            write_file(
+                &dir.join("results.json"),
+                format!("{}\n", serde_json::to_string_pretty(&results)?).as_bytes(),
+            )
+        };
+        write_results(&mut timings)?;
+        let t = Instant::now();
+        progress.stage("figures");
+        let drawn = figures::draw_all(dir, profile, &outcomes, &extra);
+        timings.figures += t.elapsed().as_secs_f64();
+        write_results(&mut timings)?;
+        let figures_list = drawn.as_ref().map(|v| v.as_slice()).unwrap_or(&[]);
+        let text = report::markdown(profile, &outcomes, &manifests, &timings, figures_list);
+        write_file(&dir.join("report.md"), text.as_bytes())?;
+        // Last, so that a folder with checksums is a finished study (`--verify`).
+        verify::write_checksums(dir, profile)?;
+        Ok(StudyDone {
+            outcomes,
+            timings,
+            figure_error: drawn.err(),
+        })
+    }
 }
 
 /// Makes `dir` this profile's, or checks that it already is.
