@@ -538,6 +538,46 @@ const CASES: &[Case] = &[
         needle: "strip_mass_scatter = 0.6",
         no_output: Some("ds_mass"),
     },
+    Case {
+        files: &[(
+            "cal1.toml",
+            "name = \"c\"\n[setup]\ndeviation_calibration = [[200.0, 0.4, 1.9, 0.35, 1.7], [100.0, 0.4, 1.9, 0.35, 1.7]]\n",
+        )],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/cal1.toml",
+            "--speed",
+            "300",
+            "--count",
+            "1",
+            "--out",
+            "{d}/ds_cal1",
+        ],
+        needle: "setup.deviation_calibration[1].speed_kmh",
+        no_output: Some("ds_cal1"),
+    },
+    Case {
+        files: &[(
+            "cal2.toml",
+            "name = \"c\"\n[setup]\ndeviation_calibration = [[300.0, 0.4, -1.9, 0.35, 1.7]]\n",
+        )],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/cal2.toml",
+            "--speed",
+            "300",
+            "--count",
+            "1",
+            "--out",
+            "{d}/ds_cal2",
+        ],
+        needle: "setup.deviation_calibration[0].g_leading",
+        no_output: Some("ds_cal2"),
+    },
     // Messages that once blamed the wrong thing.
     Case {
         files: &[(

@@ -95,6 +95,8 @@ pub struct RecordingSection {
     pub saturation: Option<[f64; 2]>,
     /// Whether the reading fits an offset (the setup's `deviation_offset`).
     pub offset: bool,
+    /// The setup's `deviation_calibration` at the section's mean speed, when set.
+    pub fixed: Option<[[f64; 2]; 2]>,
 }
 
 impl RecordingSection {
@@ -118,6 +120,7 @@ impl RecordingSection {
             &nominal,
             self.saturation,
             self.offset,
+            self.fixed,
         )
     }
 }
@@ -174,6 +177,7 @@ pub fn recording_sections(
                 arms,
                 saturation: setup.deviation_saturation_m,
                 offset: setup.deviation_offset,
+                fixed: setup.deviation_fixed(mean_speed_kmh),
             })
         })
         .collect()

@@ -48,6 +48,16 @@ pub struct StudySetup {
     /// reading through the origin, today's rows); left out of files when `false`.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub deviation_offset: bool,
+    /// Table 4's reading of `Rt_stag` from one calibration instead of each run's gain:
+    /// rows `[speed_kmh, y₀ leading, g leading, y₀ trailing, g trailing]` (km/h, m, –),
+    /// speeds increasing, read as `y = y₀·tanh(rt/g)` with `y₀` and `g` interpolated
+    /// linearly in the run's (or section's) speed and held at the ends
+    /// ([`panhead_features::table4_deviation_fixed`]). Fitted on nominal-line runs
+    /// (`scripts/analysis/noise_budget.py fixed`); it replaces `deviation_saturation_m`'s
+    /// per-run gain and `deviation_offset`. Default `None` (today's rows); left out of
+    /// files when `None`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub deviation_calibration: Option<Vec<[f64; 5]>>,
 }
 
 /// The default `deviation_saturation_m`: `y₀` of `rt = g·artanh(y/y₀)` fitted (least
@@ -70,6 +80,7 @@ impl Default for StudySetup {
             deviation_saturation_m: Some(DEFAULT_SATURATION),
             detection_one_per_span: true,
             deviation_offset: false,
+            deviation_calibration: None,
         }
     }
 }
@@ -106,6 +117,33 @@ impl StudySetup {
         self.processing.band.validate()?;
         self.processing.window.validate()?;
         panhead_features::check_saturation(self.deviation_saturation_m)?;
+        if let Some(rows) = &self.deviation_calibration {
+            if rows.is_empty() {
+                return Err(DatasetError::InvalidParameter {
+                    field: "setup.deviation_calibration".into(),
+                    value: 0.0,
+                    allowed: "at least one row [speed_kmh, y0, g, y0, g]".into(),
+                });
+            }
+            for (i, r) in rows.iter().enumerate() {
+                let field = |k: &str| format!("setup.deviation_calibration[{i}].{k}");
+                check(&field("speed_kmh"), r[0], r[0] > 0.0, "finite and > 0 km/h")?;
+                if i > 0 {
+                    check(
+                        &field("speed_kmh"),
+                        r[0],
+                        r[0] > rows[i - 1][0],
+                        "above the row before (speeds increasing)",
+                    )?;
+                }
+                for (k, v) in ["y0_leading", "g_leading", "y0_trailing", "g_trailing"]
+                    .iter()
+                    .zip(&r[1..])
+                {
+                    check(&field(k), *v, *v > 0.0, "finite and > 0")?;
+                }
+            }
+        }
         for (field, v) in [
             ("setup.extremum_prominence", self.extremum_prominence),
             ("setup.detection_prominence", self.detection_prominence),
@@ -114,6 +152,25 @@ impl StudySetup {
             check(field, v, v >= 0.0, "finite and ≥ 0")?;
         }
         Ok(())
+    }
+
+    /// `deviation_calibration` at `speed_kmh`: `[[y₀, g] leading, [y₀, g] trailing]`,
+    /// linear between rows and held beyond them; `None` when not set.
+    pub fn deviation_fixed(&self, speed_kmh: f64) -> Option<[[f64; 2]; 2]> {
+        let rows = self.deviation_calibration.as_ref()?;
+        let at = |r: &[f64; 5]| [[r[1], r[2]], [r[3], r[4]]];
+        let (first, last) = (rows.first()?, rows.last()?);
+        if speed_kmh <= first[0] {
+            return Some(at(first));
+        }
+        if speed_kmh >= last[0] {
+            return Some(at(last));
+        }
+        let k = rows.partition_point(|r| r[0] <= speed_kmh);
+        let (a, b) = (&rows[k - 1], &rows[k]);
+        let t = (speed_kmh - a[0]) / (b[0] - a[0]);
+        let mix = |j: usize| a[j] + t * (b[j] - a[j]);
+        Some([[mix(1), mix(2)], [mix(3), mix(4)]])
     }
 
     /// The steady-arm detection this setup asks for.

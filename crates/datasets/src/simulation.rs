@@ -4,7 +4,8 @@
 
 use panhead_features::{
     detect_steady_arms, match_arms, table3, table4, table4_deviation_calibrated,
-    table4_deviation_names, table4_names, Extremum, SteadyArm, Table3Config,
+    table4_deviation_fixed, table4_deviation_names, table4_names, Extremum, SteadyArm,
+    Table3Config,
 };
 use panhead_interaction_solver::{PantographRun, Run, RunOutput, SpeedProfile, StructureVariant};
 use panhead_ocl_model::{StaggerConfig, StaggerGeometry};
@@ -115,7 +116,9 @@ pub fn detect_arms(
 /// amplitude `st_amp` and centre `st_ct` (m), each arm's nominal lateral position
 /// `nominal` (m), and the reading of `Rt_stag` as a lateral position `saturation`
 /// ([`panhead_features::table4_deviation`]), with a fitted offset when `offset`
-/// ([`panhead_features::table4_deviation_calibrated`]).
+/// ([`panhead_features::table4_deviation_calibrated`]), or, with `fixed`, one reading
+/// per strip instead ([`panhead_features::table4_deviation_fixed`]).
+#[allow(clippy::too_many_arguments)]
 pub fn table4_rows(
     windows: &RunWindows,
     hits: &[SteadyArm],
@@ -124,17 +127,17 @@ pub fn table4_rows(
     nominal: &[f64],
     saturation: Option<[f64; 2]>,
     offset: bool,
+    fixed: Option<[[f64; 2]; 2]>,
 ) -> Result<Vec<Vec<f64>>, DatasetError> {
     let strips = [&windows.strips[0].windows, &windows.strips[1].windows];
     let mut rows = table4(strips, hits, st_amp, st_ct)?;
     // The deviation from nominal that each strip's Rt_stag indicates.
     let rt: [Vec<f64>; 2] = [0, 1].map(|s| rows.iter().map(|r| r[s]).collect());
-    for (row, extra) in rows.iter_mut().zip(table4_deviation_calibrated(
-        [&rt[0], &rt[1]],
-        nominal,
-        saturation,
-        offset,
-    )) {
+    let deviations = match fixed {
+        Some(calibration) => table4_deviation_fixed([&rt[0], &rt[1]], nominal, calibration),
+        None => table4_deviation_calibrated([&rt[0], &rt[1]], nominal, saturation, offset),
+    };
+    for (row, extra) in rows.iter_mut().zip(deviations) {
         row.extend(extra);
     }
     Ok(rows)
@@ -384,6 +387,7 @@ pub(crate) fn process(
         &nominal,
         setup.deviation_saturation_m,
         setup.deviation_offset,
+        setup.deviation_fixed(c.speed_kmh),
     )?;
     let table4 = matched
         .iter()

@@ -49,8 +49,9 @@ pub use error::FeatureError;
 pub use peaks::{find_peaks, local_maxima, Peak};
 pub use steady_arm::{
     check_saturation, comb_phase, detect_steady_arms, fit_saturation, match_arms, one_per_span,
-    table4, table4_deviation, table4_deviation_calibrated, table4_deviation_names, table4_names,
-    DetectionConfig, Extremum, SteadyArm, COMB_MIN_DETECTIONS,
+    table4, table4_deviation, table4_deviation_calibrated, table4_deviation_fixed,
+    table4_deviation_names, table4_names, DetectionConfig, Extremum, SteadyArm,
+    COMB_MIN_DETECTIONS,
 };
 pub use strip::StripSignals;
 pub use table::FeatureTable;

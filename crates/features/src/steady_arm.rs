@@ -349,6 +349,24 @@ pub fn table4_deviation_calibrated(
         .collect()
 }
 
+/// [`table4_deviation`] with one fixed reading per strip instead of each run's gain:
+/// `calibration[s] = [y₀, g]` reads strip `s`'s `Rt_stag` as `y = y₀·tanh(rt/g)` (both
+/// positive), fitted once on the nominal line (issue #28's noise budget: the per-run gain
+/// carries every arm's error into every other, `docs/lateral-signal.md`).
+pub fn table4_deviation_fixed(
+    rt: [&[f64]; 2],
+    nominal: &[f64],
+    calibration: [[f64; 2]; 2],
+) -> Vec<[f64; 3]> {
+    let dev = |s: usize, i: usize| {
+        let [y0, g] = calibration[s];
+        y0 * (rt[s][i] / g).tanh() - nominal[i]
+    };
+    (0..nominal.len())
+        .map(|i| [nominal[i], dev(0, i), dev(1, i)])
+        .collect()
+}
+
 /// The one rule that matches detected steady arms to the true ones: each detection, in
 /// order, takes the nearest arm not yet taken within `tolerance` (m) of it; with `sides`,
 /// only an arm on the side its kind shows (`sides[i] > 0` for a peak, the wire towards the
@@ -490,6 +508,30 @@ pub fn table4(
 #[cfg(test)]
 mod deviation_tests {
     use super::*;
+
+    #[test]
+    fn a_fixed_reading_inverts_its_own_curve() {
+        // rt = g·artanh(y/y₀) for known positions: the reading gives back y − nominal.
+        let cal = [[0.4, 1.9], [0.35, 1.7]];
+        let y: [f64; 4] = [0.25, -0.1, 0.02, -0.28];
+        let nominal = [0.2, -0.2, 0.0, -0.2];
+        let rt: Vec<Vec<f64>> = (0..2)
+            .map(|s| {
+                y.iter()
+                    .map(|v| cal[s][1] * (v / cal[s][0]).atanh())
+                    .collect()
+            })
+            .collect();
+        for (i, row) in table4_deviation_fixed([&rt[0], &rt[1]], &nominal, cal)
+            .iter()
+            .enumerate()
+        {
+            assert_eq!(row[0], nominal[i]);
+            for s in 0..2 {
+                assert!((row[1 + s] - (y[i] - nominal[i])).abs() < 1e-12, "{i} {s}");
+            }
+        }
+    }
 
     #[test]
     fn detections_take_the_nearest_free_arm_within_the_tolerance() {
