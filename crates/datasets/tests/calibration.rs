@@ -4,7 +4,8 @@
 
 use panhead_datasets::{simulate, Scenario, StudySetup};
 
-const TINY: &str = "name = \"tiny\"\ndisturbed_arms = 1\n[setup.line.catenary.geometry]\nspans = 4\n";
+const TINY: &str =
+    "name = \"tiny\"\ndisturbed_arms = 1\n[setup.line.catenary.geometry]\nspans = 4\n";
 
 #[test]
 fn the_calibration_is_interpolated_in_speed_and_held_at_the_ends() {
