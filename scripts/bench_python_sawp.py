@@ -7,6 +7,10 @@ each pair and the median ratio Python / Rust. The target (issue #31): within 5 %
 Run (with the wheel installed in this Python):
     cargo build --release -p panhead-wavelet --example sawp_time
     python scripts/bench_python_sawp.py [PAIRS]
+    python scripts/bench_python_sawp.py --calls N
+The second form only makes N calls (no timing, no Rust side): the Python half of the
+instruction count, `valgrind --tool=callgrind python scripts/bench_python_sawp.py --calls 3`
+against `valgrind --tool=callgrind target/release/examples/sawp_time 3`.
 """
 
 import pathlib
@@ -33,12 +37,21 @@ def python_ms(x):
     return statistics.median(times)
 
 
+def signal():
+    t = np.arange(N) * DT
+    return np.sin(2 * np.pi * 12.0 * t) + 0.5 * np.cos(2 * np.pi * 37.0 * t)
+
+
 def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "--calls":
+        x = signal()
+        for _ in range(int(sys.argv[2])):
+            panhead.sawp(x, DT)
+        return
     pairs = int(sys.argv[1]) if len(sys.argv) > 1 else 5
     if not RUST.is_file():
         sys.exit(f"{RUST} is missing: cargo build --release -p panhead-wavelet --example sawp_time")
-    t = np.arange(N) * DT
-    x = np.sin(2 * np.pi * 12.0 * t) + 0.5 * np.cos(2 * np.pi * 37.0 * t)
+    x = signal()
     ratios = []
     for k in range(pairs):
         rust = float(subprocess.run([str(RUST), str(ROUNDS)], capture_output=True, text=True,

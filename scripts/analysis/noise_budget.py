@@ -76,13 +76,9 @@ def generate_seed(tag, text, speed, count, seed):
 
 def errors(records, column):
     """(estimate - truth) per Table 4 row in mm: column 9 leading, 10 trailing, None mean."""
-    out = []
-    for r in records:
-        for row in r["table4"]:
-            f = row["features"]
-            est = (f[9] + f[10]) / 2 if column is None else f[column]
-            out.append(1000 * (est - r["arms"][row["arm"]]["deviation_m"]))
-    return np.array(out)
+    _, _, _, dev, dev_l, dev_t = arm_rows(records)
+    est = {9: dev_l, 10: dev_t, None: (dev_l + dev_t) / 2}[column]
+    return 1000 * (est - dev)
 
 
 CALIBRATION = ('name = "sc2cal"\ndisturbed_arms = 3\nspeed_std_kmh = 0.0\n'
@@ -123,16 +119,11 @@ def fixed(speed, count):
 
 def pooled(folders):
     for folder in folders:
-        rows = []
-        for p in sorted(glob.glob(folder + "/runs/*.json")):
-            r = json.load(open(p))
-            for row in r["table4"]:
-                f = row["features"]
-                rows.append((f[0], f[1], f[8], r["arms"][row["arm"]]["deviation_m"], f[9], f[10]))
-        rt_l, rt_t, nominal, dev, dev_l, dev_t = np.array(rows).T
+        records = [json.load(open(p)) for p in sorted(glob.glob(folder + "/runs/*.json"))]
+        rt_l, rt_t, nominal, dev, dev_l, dev_t = arm_rows(records)
         y = nominal + dev
         today = 1000 * ((dev_l + dev_t) / 2 - dev)
-        print(f"{folder}: {len(rows)} arms, today's mean of both strips "
+        print(f"{folder}: {len(y)} arms, today's mean of both strips "
               f"{np.sqrt(np.mean(today ** 2)):.1f} mm rms")
         for lo, hi in ((0, 0.05), (0.05, 0.1), (0.1, 0.2), (0.2, 0.3)):
             m = (abs(nominal) >= lo) & (abs(nominal) < hi)
@@ -140,8 +131,7 @@ def pooled(folders):
                 print(f"  |nominal y| {lo:.2f}-{hi:.2f} m: {m.sum()} arms, "
                       f"{np.sqrt(np.mean(today[m] ** 2)):.1f} mm rms")
         for name, rt in (("leading", rt_l), ("trailing", rt_t)):
-            best = min((np.sqrt(np.mean((y0 * np.tanh(rt / g) - y) ** 2)), y0, g)
-                       for y0 in np.linspace(0.2, 1.0, 81) for g in np.linspace(0.5, 8.0, 151))
+            best = fit_tanh(rt, y)
             print(f"  one calibration, {name}: {1000 * best[0]:.1f} mm rms "
                   f"(y0 = {best[1]:.2f} m, g = {best[2]:.2f})")
 

@@ -287,11 +287,8 @@ pub fn generate<'py>(
             ));
         }
     }
-    let threads = match threads {
-        Some(0) => return Err(PyValueError::new_err("threads: 0; at least 1")),
-        Some(t) => t,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
+    // The study's one rule: at least 1, every core by default.
+    let threads = panhead_study::options::threads(threads).map_err(study)?;
     let options = GenerateOptions {
         threads,
         shard: None,
