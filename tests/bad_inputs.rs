@@ -338,6 +338,61 @@ const CASES: &[Case] = &[
         needle: "dispersion-runs",
         no_output: None,
     },
+    // `validate strip-mass`: every setting checked before any run.
+    Case {
+        files: &[],
+        args: &["validate", "strip-mass", "--runs", "1"],
+        needle: "runs",
+        no_output: None,
+    },
+    Case {
+        files: &[],
+        args: &["validate", "strip-mass", "--runs", "100000"],
+        needle: "runs",
+        no_output: None,
+    },
+    Case {
+        files: &[],
+        args: &["validate", "strip-mass", "--scatter", "0.7"],
+        needle: "strip_mass_scatter",
+        no_output: None,
+    },
+    Case {
+        files: &[],
+        args: &["validate", "strip-mass", "--scatter", "-0.1"],
+        needle: "strip_mass_scatter",
+        no_output: None,
+    },
+    Case {
+        files: &[],
+        args: &["validate", "strip-mass", "--speeds", "100,-5"],
+        needle: "speed_kmh",
+        no_output: None,
+    },
+    Case {
+        files: &[],
+        args: &["validate", "strip-mass", "--speeds", "0.01"],
+        needle: "steps",
+        no_output: None,
+    },
+    Case {
+        files: &[("mass1.toml", "runs = 4\nweight = 3\n")],
+        args: &["validate", "strip-mass", "--config", "{d}/mass1.toml"],
+        needle: "unknown field",
+        no_output: None,
+    },
+    Case {
+        files: &[("mass2.toml", "[sensors]\nbits = 40\n")],
+        args: &["validate", "strip-mass", "--config", "{d}/mass2.toml"],
+        needle: "bits",
+        no_output: None,
+    },
+    Case {
+        files: &[],
+        args: &["validate", "strip-mass", "--config", "{d}/absent.toml"],
+        needle: "absent.toml",
+        no_output: None,
+    },
     Case {
         files: &[("run.toml", "speed_kmh = 100\nstagger = 3\n")],
         args: &["simulate", "--config", "{d}/run.toml", "--out", "{d}/sim1"],

@@ -100,9 +100,14 @@ fn simulate_writes_the_documented_files() {
         "steady_arms",
         "detected",
         "features",
+        "strip_mass",
     ] {
         assert!(s.get(k).is_some(), "summary lacks {k}");
     }
+    // The model's own strips, weighed from their first bending mode (3 s of signal).
+    let factor = s["strip_mass"]["factor"].as_f64().unwrap();
+    assert!((factor - 1.0).abs() < 0.05, "strip mass factor {factor}");
+    assert!(s.get("strip_mass_error").is_none());
     assert_eq!(s["speed_kmh"], 250.0);
     assert_eq!(s["features"].as_object().unwrap().len(), 36);
     // Support 2 was pushed 8 cm: faulty, and deviating by the offset plus its randomness.

@@ -86,8 +86,21 @@ fn a_variable_speed_recording_is_diagnosed() {
             "recording",
             "samples",
             "sampling_hz",
-            "sections"
+            "sections",
+            "strip_mass",
+            "strip_mass_error"
         ]
+    );
+    // 2.5 s of a 4-span line at 300 km/h are too few for the strip's mass: said, not
+    // guessed (the estimate itself: crates/datasets/tests/strip_mass.rs).
+    assert!(d["strip_mass"].is_null());
+    assert!(
+        d["strip_mass_error"]
+            .as_str()
+            .unwrap()
+            .contains("signal length"),
+        "{}",
+        d["strip_mass_error"]
     );
     assert_eq!(d["format"], "panhead-infer/1");
     assert_eq!(d["sampling_hz"].as_f64().unwrap().round(), 4000.0);

@@ -91,6 +91,9 @@ pub enum DatasetError {
     /// A [`crate::process::SensorMap`] that cannot name four distinct traces.
     #[error("sensor map: {0}")]
     InvalidSensorMap(String),
+    /// A strip-mass estimate that the signals cannot give.
+    #[error("strip mass: {0}")]
+    StripMass(String),
 }
 
 /// Fails with `field = value: must be allowed` unless `ok` and `value` is finite

@@ -53,6 +53,7 @@ pub mod en50318;
 mod error;
 mod files;
 pub mod line;
+pub mod mass_validation;
 pub mod output;
 mod parquet_read;
 mod pool;
@@ -62,6 +63,7 @@ pub mod runner;
 pub mod scenario;
 mod setup;
 pub mod simulation;
+pub mod strip_mass;
 pub mod table;
 pub mod trends;
 
@@ -73,6 +75,7 @@ pub use diagnosis::{recording_sections, RecordingSection, SectionLayout};
 pub use dispersion::{dispersion, DispersionCase, DispersionConfig, Randomness};
 pub use error::DatasetError;
 pub use line::{Line, LineConfig};
+pub use mass_validation::{validate_strip_mass, MassCheck, MassValidation, MASS_RMSE_MAX};
 pub use process::{
     interference_band, Processing, Processor, RunWindows, SensorMap, StripInput, StripTrace,
     BAND_CLEARANCE, DEFAULT_BAND, STRIPS,
@@ -87,6 +90,7 @@ pub use simulation::{
     table4_rows, ArmTruth, Detection, RunConfig, SimulationResult, StudyLine, StudySetup,
     DEFAULT_SATURATION,
 };
+pub use strip_mass::{estimate_strip_mass, StripMass, StripMassEstimate};
 pub use trends::{
     measure, speed_sweep, validate_stagger, StaggerReport, StaggerValidation, TraceMeasures,
     TrendCheck, TrendSeries,

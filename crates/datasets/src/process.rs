@@ -133,6 +133,19 @@ impl RunWindows {
     }
 }
 
+/// One strip's signals as its sensors recorded them ([`Processor::recorded_strips`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordedStrip {
+    /// The strip's name (`leading`, `trailing`).
+    pub name: &'static str,
+    /// Its positions (m) at the recorder's ticks.
+    pub x: Vec<f64>,
+    /// The right (`+y`) sensor's acceleration (m/s²).
+    pub right: Vec<f64>,
+    /// The left (`−y`) sensor's acceleration (m/s²).
+    pub left: Vec<f64>,
+}
+
 /// One strip's input to [`Processor::process_strips`].
 #[derive(Debug, Clone, Copy)]
 pub struct StripInput<'a> {
@@ -292,28 +305,41 @@ impl Processor {
         if sensors.is_ideal() {
             return self.process(out, pantograph, section);
         }
+        let (dt, recorded) = self.recorded_strips(out, pantograph, sensors, seed)?;
+        let strips: Vec<StripInput<'_>> = recorded
+            .iter()
+            .map(|r| StripInput {
+                name: r.name,
+                x: &r.x,
+                right: &r.right,
+                left: &r.left,
+            })
+            .collect();
+        self.process_strips(dt, &strips, section)
+    }
+
+    /// Each strip's signals in `out` as `sensors` record them under `seed` (the rule of
+    /// [`Processor::process_recorded`]), with the recorder's sampling interval (s).
+    pub fn recorded_strips(
+        &self,
+        out: &RunOutput,
+        pantograph: usize,
+        sensors: &SensorModel,
+        seed: u64,
+    ) -> Result<(f64, Vec<RecordedStrip>), DatasetError> {
         let acq = Acquisition::new(sensors, out.dt)?;
         let mut recorded = Vec::with_capacity(STRIPS.len());
         for (s, (name, right, left)) in self.strip_traces(out, pantograph)?.into_iter().enumerate()
         {
             let id = SENSOR_STREAM + 2 * s as u64;
-            recorded.push((
+            recorded.push(RecordedStrip {
                 name,
-                acq.resample(&right.x),
-                acq.record(&right.acceleration, seed, id)?,
-                acq.record(&left.acceleration, seed, id + 1)?,
-            ));
+                x: acq.resample(&right.x),
+                right: acq.record(&right.acceleration, seed, id)?,
+                left: acq.record(&left.acceleration, seed, id + 1)?,
+            });
         }
-        let strips: Vec<StripInput<'_>> = recorded
-            .iter()
-            .map(|(name, x, right, left)| StripInput {
-                name,
-                x,
-                right,
-                left,
-            })
-            .collect();
-        self.process_strips(acq.output_dt(), &strips, section)
+        Ok((acq.output_dt(), recorded))
     }
 
     /// The same for a recording, over each of `sections` (m): SAWP once over the whole

@@ -9,9 +9,10 @@ use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use panhead_datasets::output::{signals_table, windows_table};
 use panhead_datasets::{
-    generate, info, merge, simulate, table3_names, write_atomic, DatasetSpec, GenerateOptions,
-    Manifest, RunConfig, Scenario, Shard,
+    estimate_strip_mass, generate, info, merge, simulate, table3_names, write_atomic, DatasetSpec,
+    GenerateOptions, Manifest, Processor, RunConfig, Scenario, Shard,
 };
+use panhead_pantograph::FlexiblePantograph;
 use serde_json::json;
 
 use crate::error::{read_text, CliError};
@@ -175,7 +176,7 @@ pub fn run_simulate(args: SimulateArgs, out: &mut Out) -> Result<bool, CliError>
         .zip(&r.table3)
         .map(|(n, v)| (n, json!(v)))
         .collect();
-    let summary = json!({
+    let mut summary = json!({
         "speed_kmh": draw.conditions.speed_kmh,
         "st_amp_m": draw.conditions.st_amp,
         "st_ct_m": draw.conditions.st_ct,
@@ -184,6 +185,25 @@ pub fn run_simulate(args: SimulateArgs, out: &mut Out) -> Result<bool, CliError>
         "detected": r.detected,
         "features": features,
     });
+    // The strips weighed from what their sensors recorded, as `infer` does.
+    let (dt, strips) = Processor::new(config.setup.processing)?.recorded_strips(
+        run,
+        0,
+        &draw.sensors,
+        draw.conditions.seed,
+    )?;
+    let mass = estimate_strip_mass(
+        &FlexiblePantograph::new(&config.setup.pantograph)?,
+        [
+            (&strips[0].right, &strips[0].left),
+            (&strips[1].right, &strips[1].left),
+        ],
+        dt,
+    );
+    summary["strip_mass"] = json!(mass.as_ref().ok());
+    if let Err(e) = mass {
+        summary["strip_mass_error"] = json!(e.to_string());
+    }
     let mut text = serde_json::to_vec_pretty(&summary)?;
     text.push(b'\n');
     write_atomic(&args.out.join("summary.json"), &text)?;

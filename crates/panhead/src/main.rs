@@ -7,8 +7,8 @@
 //! - `panhead reproduce --profile smoke`: the study end to end at smoke size (datasets,
 //!   models, figures, `report.md`, `results.json`); `--profile quick` and `paper` are
 //!   larger (docs/reproduce.md).
-//! - `panhead validate static | en50318 | stagger`: the catenary's Table 6, EN 50318:2018's
-//!   32 ranges, the paper's stagger trends; exit 1 when a check fails.
+//! - `panhead validate static | en50318 | stagger | strip-mass`: the catenary's Table 6, EN 50318:2018's
+//!   32 ranges, the paper's stagger trends, the strip-mass estimate; exit 1 when a check fails.
 //! - `panhead simulate`: one run of the paper's line, its signals, SAWP, `Rt_stag`, arms
 //!   and Table 3 row; `panhead pantograph`: the flexible strip's properties.
 //! - `panhead dataset generate | merge | info | bench`: the paper's datasets, sharded and
@@ -28,6 +28,7 @@ use clap::{Parser, Subcommand};
 
 mod data;
 mod dynamic;
+mod mass;
 mod ml;
 mod pantograph;
 mod sawp;
@@ -150,6 +151,32 @@ enum Validation {
         #[arg(long)]
         json: bool,
     },
+    /// The strip-mass estimate (each strip's first bending mode, as `infer` reports it)
+    /// against the simulated mass: Scenario 1's runs with the strips weighed 1 ± `scatter`
+    /// at each speed. Exit 0 when the RMSE is at most 5 % at every speed, 1 otherwise.
+    StripMass {
+        /// Settings (TOML): `speeds`, `runs`, `scatter`, `seed`, `[sensors]` and `[setup]`
+        /// as in a scenario; the flags below override it.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Runs per speed, 2 to 10000 [default: 12].
+        #[arg(long)]
+        runs: Option<usize>,
+        /// Nominal speeds (km/h), comma-separated [default: 100,200,300].
+        #[arg(long, value_delimiter = ',')]
+        speeds: Option<Vec<f64>>,
+        /// Mass scatter `s`: each run's strips weigh `1 + s·U(−1, 1)` times the model's, in
+        /// [0, 0.5) [default: 0.2].
+        #[arg(long, allow_negative_numbers = true)]
+        scatter: Option<f64>,
+        /// Dataset seed of the runs [default: 1].
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Print a JSON array of `{speed_kmh, runs, rmse, bias, worst, strip_rmse, pass}`
+        /// (errors relative to the true mass; `strip_rmse` leading, trailing).
+        #[arg(long)]
+        json: bool,
+    },
     /// Static validation of the catenary (paper Table 6): dropper lengths and elasticity.
     Static {
         /// Catenary configuration (TOML); defaults to the EN 50318 simple AC catenary.
@@ -179,6 +206,27 @@ fn main() -> ExitCode {
                     json,
                 },
         } => stagger::run(setup.as_deref(), dispersion_runs, json, &mut out),
+        Command::Validate {
+            what:
+                Validation::StripMass {
+                    config,
+                    runs,
+                    speeds,
+                    scatter,
+                    seed,
+                    json,
+                },
+        } => mass::run(
+            config.as_deref(),
+            mass::Overrides {
+                runs,
+                speeds,
+                scatter,
+                seed,
+            },
+            json,
+            &mut out,
+        ),
         Command::Validate {
             what: Validation::En50318 { json },
         } => dynamic::run_en50318(json, &mut out),

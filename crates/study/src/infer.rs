@@ -6,16 +6,21 @@
 //! SAWP above all, are only valid at the speed it was trained at). `M_St_amp` and
 //! `M_St_ct` estimate the stagger, with their CV RMSE as uncertainty; the detected steady
 //! arms' Table 4 rows, built with those estimates, go to `M_SA`, whose probability is
-//! compared with the F1 and F2 thresholds of its Scenario 2 CV.
+//! compared with the F1 and F2 thresholds of its Scenario 2 CV. Each strip's mass comes
+//! from its first bending mode over the whole recording (`strip_mass`).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use panhead_datasets::diagnosis::{recording_sections, RecordingSection, SectionLayout};
 use panhead_datasets::table::{Column, Table};
-use panhead_datasets::{table3_names, table4_feature_names, Recording, RecordingColumns};
+use panhead_datasets::{
+    estimate_strip_mass, table3_names, table4_feature_names, DatasetError, Recording,
+    RecordingColumns, StripMassEstimate,
+};
 use panhead_features::Extremum;
 use panhead_ml::{Features, Task, TrainedModel};
+use panhead_pantograph::FlexiblePantograph;
 use serde::Serialize;
 
 use crate::error::{read_text, StudyError};
@@ -135,6 +140,13 @@ pub struct Diagnosis {
     pub sections: Vec<SectionEstimate>,
     /// Per detected steady arm.
     pub arms: Vec<ArmEstimate>,
+    /// Each strip's mass from its first bending mode over the whole recording
+    /// (`panhead_datasets::strip_mass`); `null` when the recording cannot give it, with
+    /// the reason in `strip_mass_error`.
+    pub strip_mass: Option<StripMassEstimate>,
+    /// Why `strip_mass` is `null`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub strip_mass_error: Option<String>,
 }
 
 /// The models of one trained speed with what their CVs measured.
@@ -297,7 +309,18 @@ pub fn diagnose(
         models: models.to_path_buf(),
         sections: Vec::new(),
         arms: Vec::new(),
+        strip_mass: None,
+        strip_mass_error: None,
     };
+    match FlexiblePantograph::new(&setup.pantograph)
+        .map_err(DatasetError::from)
+        .and_then(|p| {
+            let [lr, ll, tr, tl] = &rec.acc;
+            estimate_strip_mass(&p, [(lr, ll), (tr, tl)], rec.dt)
+        }) {
+        Ok(m) => out.strip_mass = Some(m),
+        Err(e) => out.strip_mass_error = Some(e.to_string()),
+    }
     for (si, section) in sections.iter().enumerate() {
         let speed = nearest(&profile.speeds_kmh, section.mean_speed_kmh)
             .ok_or_else(|| input(models, "the profile names no speeds"))?;
@@ -555,6 +578,19 @@ pub fn run(args: InferOptions, out: &mut Out) -> Result<bool, StudyError> {
             1.96e3 * s.st_ct_cv_rmse_m,
             s.arms
         ))?;
+    }
+    match (&d.strip_mass, &d.strip_mass_error) {
+        (Some(m), _) => out.line(format_args!(
+            "strip mass from the first bending mode: leading {:.2} kg ({:.1} Hz), trailing {:.2} kg ({:.1} Hz); {:.0} % of the model's {:.2} kg",
+            m.leading.mass_kg,
+            m.leading.peak_hz,
+            m.trailing.mass_kg,
+            m.trailing.peak_hz,
+            100.0 * m.factor,
+            m.nominal_kg
+        ))?,
+        (None, Some(e)) => out.line(format_args!("strip mass: not estimated ({e})"))?,
+        (None, None) => {}
     }
     for a in &d.arms {
         let flag = match (a.faulty_f1, a.faulty_f2) {

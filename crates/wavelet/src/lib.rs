@@ -45,7 +45,7 @@ pub mod window;
 
 pub use cwt::{MorletCwt, Padding};
 pub use error::WaveletError;
-pub use psd::{periodogram, Spectrum};
+pub use psd::{periodogram, welch, Spectrum};
 pub use rustfft::num_complex::Complex;
 pub use scales::ScaleBand;
 pub use window::{rt_stag, MovingWindow, Windowed};

@@ -53,3 +53,64 @@ pub fn periodogram(x: &[f64], spacing: f64) -> Result<Spectrum, WaveletError> {
     }
     Ok(out)
 }
+
+/// Welch's average of modified periodograms of `x` sampled every `spacing`: segments of
+/// `segment` samples overlapping by `segment/2` (rounded down), each with its mean removed and a periodic Hann
+/// window; one-sided and normalised as [`periodogram`] (the density integrates to the
+/// windowed variance), the zero frequency left out. Segments that would run past the end
+/// are dropped. The same as `scipy.signal.welch(x, fs=1/spacing, nperseg=segment)` from
+/// its second bin on.
+///
+/// Averaging trades frequency resolution (`1/(segment·spacing)`) for a density whose
+/// relative scatter falls as one over the square root of the number of segments, which
+/// is what a peak search needs.
+pub fn welch(x: &[f64], spacing: f64, segment: usize) -> Result<Spectrum, WaveletError> {
+    check_min("spacing", spacing, 0.0, false)?;
+    check_finite("signal", x)?;
+    if segment < 2 || segment > x.len() {
+        return Err(WaveletError::InvalidParameter {
+            field: "segment".into(),
+            value: segment as f64,
+            allowed: format!("2 to the signal's {} samples", x.len()),
+        });
+    }
+    let n = segment;
+    let window: Vec<f64> = (0..n)
+        .map(|i| 0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / n as f64).cos())
+        .collect();
+    let power: f64 = window.iter().map(|w| w * w).sum();
+    let fft = FftPlanner::new().plan_fft_forward(n);
+    let mut buf = vec![Complex::new(0.0, 0.0); n];
+    let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
+    let half = n / 2;
+    let mut sum = vec![0.0; half];
+    let step = n - n / 2; // overlap n/2 samples, as scipy rounds it
+    let segments = (x.len() - n) / step + 1;
+    for s in 0..segments {
+        let part = &x[s * step..s * step + n];
+        let mean = part.iter().sum::<f64>() / n as f64;
+        for ((b, v), w) in buf.iter_mut().zip(part).zip(&window) {
+            *b = Complex::new((v - mean) * w, 0.0);
+        }
+        fft.process_with_scratch(&mut buf, &mut scratch);
+        for (acc, c) in sum.iter_mut().zip(&buf[1..=half]) {
+            *acc += c.norm_sqr();
+        }
+    }
+    let df = 1.0 / (n as f64 * spacing);
+    let scale = spacing / (power * segments as f64);
+    let mut out = Spectrum {
+        frequency: Vec::with_capacity(half),
+        wavelength: Vec::with_capacity(half),
+        density: Vec::with_capacity(half),
+    };
+    for (i, acc) in sum.iter().enumerate() {
+        let k = i + 1;
+        let nyquist = n % 2 == 0 && k == half;
+        out.frequency.push(k as f64 * df);
+        out.wavelength.push(1.0 / (k as f64 * df));
+        out.density
+            .push(if nyquist { 1.0 } else { 2.0 } * acc * scale);
+    }
+    Ok(out)
+}
