@@ -14,6 +14,7 @@
 mod arrays;
 mod errors;
 mod features;
+mod mass;
 mod run;
 mod signal;
 
@@ -30,6 +31,7 @@ fn _panhead(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(signal::cwt, m)?)?;
     m.add_function(wrap_pyfunction!(signal::rt_stag, m)?)?;
     m.add_function(wrap_pyfunction!(signal::window_means, m)?)?;
+    m.add_function(wrap_pyfunction!(mass::strip_mass, m)?)?;
     m.add_function(wrap_pyfunction!(features::detect_steady_arms, m)?)?;
     m.add_function(wrap_pyfunction!(features::table3, m)?)?;
     m.add_function(wrap_pyfunction!(features::table4, m)?)?;

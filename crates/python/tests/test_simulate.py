@@ -44,6 +44,24 @@ def test_simulate_gives_the_rows_of_panhead_simulate(panhead_cli, tmp_path):
                                           "disturbed": [{"support": 2, "offset": 0.08}],
                                           "setup": {"line": {"catenary": {"geometry": {"spans": 4}}}}})
     assert again["table3"] == run["table3"] and again["signals"] is None
+    # The strips weighed from the run's signals: the summary's estimate to the last digit.
+    sig = run["signals"]
+    mass = panhead.strip_mass((sig["acc_leading_right"], sig["acc_leading_left"]),
+                              (sig["acc_trailing_right"], sig["acc_trailing_left"]),
+                              sig["t_s"][1] - sig["t_s"][0])
+    assert mass == summary["strip_mass"]
+
+
+def test_strip_mass_refuses_bad_signals():
+    x = np.random.default_rng(1).standard_normal(20_000)
+    with pytest.raises(ValueError, match="signal length"):
+        panhead.strip_mass((x[:4000], x[:4000]), (x[:4000], x[:4000]), 0.25e-3)
+    with pytest.raises(ValueError, match="trailing"):
+        panhead.strip_mass((x, x), (x, x[:100]), 0.25e-3)
+    with pytest.raises(TypeError, match="leading"):
+        panhead.strip_mass((x.astype(np.float32), x), (x, x), 0.25e-3)
+    with pytest.raises(ValueError, match="dt"):
+        panhead.strip_mass((x, x), (x, x), -1.0)
 
 
 def test_a_scenario_run_is_the_datasets_record_and_generate_its_files(panhead_cli, tmp_path):

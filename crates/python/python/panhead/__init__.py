@@ -21,6 +21,7 @@ from ._panhead import (
     rt_stag,
     sawp,
     simulate as _simulate,
+    strip_mass,
     window_means,
 )
 
@@ -35,6 +36,7 @@ __all__ = [
     "rt_stag",
     "sawp",
     "simulate",
+    "strip_mass",
     "window_means",
 ]
 

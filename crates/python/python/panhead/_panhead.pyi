@@ -52,6 +52,9 @@ def table4(leading: Tuple[Array, Array], trailing: Tuple[Array, Array],
            arms: Sequence[Union[int, Mapping[str, Any]]], st_amp: float,
            st_ct: float) -> dict[str, npt.NDArray[Any]]: ...
 
+def strip_mass(leading: tuple[Array, Array], trailing: tuple[Array, Array],
+               dt: float) -> dict[str, Any]: ...
+
 def simulate(speed_kmh: Optional[float] = None, *, scenario: Optional[Scenario] = None,
              seed: Optional[int] = None, index: int = 0,
              config: Optional[Union[str, Mapping[str, Any]]] = None,
