@@ -63,7 +63,9 @@ pub mod runner;
 pub mod scenario;
 mod setup;
 pub mod simulation;
+pub mod solver_bench;
 pub mod strip_mass;
+pub mod summary;
 pub mod table;
 pub mod trends;
 

@@ -8,11 +8,11 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use panhead_datasets::output::{signals_table, windows_table};
+use panhead_datasets::summary::run_summary;
 use panhead_datasets::{
-    estimate_strip_mass, generate, info, merge, simulate, table3_names, write_atomic, DatasetSpec,
-    GenerateOptions, Manifest, Processor, RunConfig, Scenario, Shard,
+    generate, info, merge, simulate, write_atomic, DatasetSpec, GenerateOptions, Manifest,
+    RunConfig, Scenario, Shard,
 };
-use panhead_pantograph::FlexiblePantograph;
 use serde_json::json;
 
 use crate::error::{read_text, CliError};
@@ -171,40 +171,9 @@ pub fn run_simulate(args: SimulateArgs, out: &mut Out) -> Result<bool, CliError>
     let run = r.run.as_ref().expect("kept");
     signals_table(run, &r.stagger)?.write(&args.out, "signals")?;
     windows_table(&r.windows)?.write(&args.out, "windows")?;
-    let features: serde_json::Map<String, serde_json::Value> = table3_names()
-        .into_iter()
-        .zip(&r.table3)
-        .map(|(n, v)| (n, json!(v)))
-        .collect();
-    let mut summary = json!({
-        "speed_kmh": draw.conditions.speed_kmh,
-        "st_amp_m": draw.conditions.st_amp,
-        "st_ct_m": draw.conditions.st_ct,
-        "seed": draw.conditions.seed,
-        "steady_arms": r.arms,
-        "detected": r.detected,
-        "features": features,
-    });
-    // The strips weighed from what their sensors recorded, as `infer` does.
-    let (dt, strips) = Processor::new(config.setup.processing)?.recorded_strips(
-        run,
-        0,
-        &draw.sensors,
-        draw.conditions.seed,
-    )?;
-    let mass = estimate_strip_mass(
-        &FlexiblePantograph::new(&config.setup.pantograph)?,
-        [
-            (&strips[0].right, &strips[0].left),
-            (&strips[1].right, &strips[1].left),
-        ],
-        dt,
-    );
-    summary["strip_mass"] = json!(mass.as_ref().ok());
-    if let Err(e) = mass {
-        summary["strip_mass_error"] = json!(e.to_string());
-    }
-    let mut text = serde_json::to_vec_pretty(&summary)?;
+    let summary = run_summary(&config.setup, &draw, &r)?;
+    // Through a `Value`, whose maps sort their keys: the file as it always was.
+    let mut text = serde_json::to_vec_pretty(&serde_json::to_value(&summary)?)?;
     text.push(b'\n');
     write_atomic(&args.out.join("summary.json"), &text)?;
     let matched = r
@@ -348,7 +317,7 @@ pub fn run_dataset(cmd: DatasetCommand, out: &mut Out) -> Result<bool, CliError>
                 .iter()
                 .map(|s| (key(s), json!(s.processing_share)))
                 .collect();
-            let rss = crate::dynamic::peak_rss_mb();
+            let rss = panhead_datasets::solver_bench::peak_rss_mb();
             if json {
                 out.json(&json!({
                     "runs_per_minute": rpm,

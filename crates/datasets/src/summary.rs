@@ -1,0 +1,76 @@
+//! What `panhead simulate` writes to `summary.json`: one run's conditions, its steady
+//! arms as installed and as found, its Table 3 row and its strips' mass.
+
+use std::collections::BTreeMap;
+
+use panhead_pantograph::FlexiblePantograph;
+use serde::Serialize;
+
+use crate::error::DatasetError;
+use crate::process::Processor;
+use crate::scenario::SimulationDraw;
+use crate::simulation::{table3_names, ArmTruth, Detection, SimulationResult, StudySetup};
+use crate::strip_mass::{estimate_strip_mass, StripMassEstimate};
+
+/// One run summed up (fields in the file's order, alphabetical).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    /// The detections on the leading strip's `Rt_stag`.
+    pub detected: Vec<Detection>,
+    /// Table 3's 36 features by name.
+    pub features: BTreeMap<String, f64>,
+    /// The simulation's seed.
+    pub seed: u64,
+    /// Speed (km/h).
+    pub speed_kmh: f64,
+    /// Stagger amplitude (m).
+    pub st_amp_m: f64,
+    /// Stagger centre (m).
+    pub st_ct_m: f64,
+    /// The steady arms inside the evaluated section, as installed.
+    pub steady_arms: Vec<ArmTruth>,
+    /// Each strip's mass from its recorded accelerations ([`crate::strip_mass`]), `None`
+    /// when the run cannot give it.
+    pub strip_mass: Option<StripMassEstimate>,
+    /// Why `strip_mass` is `None`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub strip_mass_error: Option<String>,
+}
+
+/// The summary of `result`, the run of `draw` on `setup` kept with its raw traces
+/// (`simulate(.., keep_run = true)`); the strips are weighed from what their sensors
+/// recorded, as `infer` weighs a recording's.
+pub fn run_summary(
+    setup: &StudySetup,
+    draw: &SimulationDraw,
+    result: &SimulationResult,
+) -> Result<RunSummary, DatasetError> {
+    let run = result.run.as_ref().ok_or_else(|| {
+        DatasetError::StripMass("the run's raw traces were not kept (keep_run)".into())
+    })?;
+    let c = &draw.conditions;
+    let (dt, strips) =
+        Processor::new(setup.processing)?.recorded_strips(run, 0, &draw.sensors, c.seed)?;
+    let mass = estimate_strip_mass(
+        &FlexiblePantograph::new(&setup.pantograph)?,
+        [
+            (&strips[0].right, &strips[0].left),
+            (&strips[1].right, &strips[1].left),
+        ],
+        dt,
+    );
+    Ok(RunSummary {
+        detected: result.detected.clone(),
+        features: table3_names()
+            .into_iter()
+            .zip(result.table3.iter().copied())
+            .collect(),
+        seed: c.seed,
+        speed_kmh: c.speed_kmh,
+        st_amp_m: c.st_amp,
+        st_ct_m: c.st_ct,
+        steady_arms: result.arms.clone(),
+        strip_mass_error: mass.as_ref().err().map(ToString::to_string),
+        strip_mass: mass.ok(),
+    })
+}
