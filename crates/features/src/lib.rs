@@ -44,15 +44,18 @@ pub mod steady_arm;
 pub mod strip;
 pub mod table;
 pub mod table3;
+pub mod table4;
 
 pub use error::FeatureError;
 pub use peaks::{find_peaks, local_maxima, Peak};
 pub use steady_arm::{
-    check_saturation, comb_phase, detect_steady_arms, fit_saturation, match_arms, one_per_span,
-    table4, table4_deviation, table4_deviation_calibrated, table4_deviation_fixed,
-    table4_deviation_names, table4_names, DetectionConfig, Extremum, SteadyArm,
+    comb_phase, detect_steady_arms, match_arms, one_per_span, DetectionConfig, Extremum, SteadyArm,
     COMB_MIN_DETECTIONS,
 };
 pub use strip::StripSignals;
 pub use table::FeatureTable;
 pub use table3::{strip_feature_names, strip_features, table3, Table3Config};
+pub use table4::{
+    check_saturation, fit_saturation, table4, table4_deviation, table4_deviation_calibrated,
+    table4_deviation_fixed, table4_deviation_names, table4_names,
+};
