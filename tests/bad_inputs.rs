@@ -594,6 +594,32 @@ const CASES: &[Case] = &[
         no_output: Some("ds_mass"),
     },
     Case {
+        files: &[("asym.toml", "name = \"m\"\nstrip_asymmetry_scatter = 1.5\n")],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/asym.toml",
+            "--speed",
+            "300",
+            "--count",
+            "1",
+            "--out",
+            "{d}/ds_asym",
+        ],
+        needle: "strip_asymmetry_scatter = 1.5",
+        no_output: Some("ds_asym"),
+    },
+    Case {
+        files: &[(
+            "asym_run.toml",
+            "[setup.pantograph.strip]\ngraphite_asymmetry = -1.0\n",
+        )],
+        args: &["simulate", "--config", "{d}/asym_run.toml", "--out", "{d}/sim_asym"],
+        needle: "graphite_asymmetry",
+        no_output: Some("sim_asym"),
+    },
+    Case {
         files: &[(
             "cal1.toml",
             "name = \"c\"\n[setup]\ndeviation_calibration = [[200.0, 0.4, 1.9, 0.35, 1.7], [100.0, 0.4, 1.9, 0.35, 1.7]]\n",

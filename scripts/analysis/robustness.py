@@ -32,6 +32,8 @@ CASES = {
     # Top-level keys go before any table.
     "mass_20pc": "strip_mass_scatter = 0.2\n",
     "mass_20pc_realistic": "strip_mass_scatter = 0.2\n" + REALISTIC,
+    "asymmetry_20pc": "strip_asymmetry_scatter = 0.2\n",
+    "asymmetry_50pc": "strip_asymmetry_scatter = 0.5\n",
 }
 
 

@@ -179,6 +179,12 @@ pub struct Scenario {
     /// left out of files then) by default.
     #[serde(skip_serializing_if = "is_zero")]
     pub strip_mass_scatter: f64,
+    /// Scatter of each run's right/left asymmetry of the graphite's mass, in [0, 1): the
+    /// strips' `graphite_asymmetry` is `s·U(−1, 1)` (the right half that much heavier, the
+    /// left lighter), as a strip worn more on one side weighs. 0 (left out of files then)
+    /// by default.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub strip_asymmetry_scatter: f64,
     /// The strips' accelerometers and recorder (`[sensors]`; the paper's ideal signals by
     /// default, left out of files then, so manifests keep their bytes).
     #[serde(skip_serializing_if = "SensorModel::is_ideal")]
@@ -201,6 +207,7 @@ impl Default for Scenario {
             setup: StudySetup::default(),
             sensors: SensorModel::default(),
             strip_mass_scatter: 0.0,
+            strip_asymmetry_scatter: 0.0,
         }
     }
 }
@@ -306,6 +313,13 @@ impl Scenario {
             (0.0..0.5).contains(&m),
             "finite and in [0, 0.5)",
         )?;
+        let a = self.strip_asymmetry_scatter;
+        check(
+            "strip_asymmetry_scatter",
+            a,
+            (0.0..1.0).contains(&a),
+            "finite and in [0, 1)",
+        )?;
         self.setup.validate()?;
         // The recorder's rate against the simulation's, before any work.
         Acquisition::new(&self.sensors, self.setup.integration.dt)?;
@@ -358,6 +372,10 @@ pub struct Conditions {
     /// then, so they keep their bytes).
     #[serde(default = "one", skip_serializing_if = "is_one")]
     pub strip_mass_factor: f64,
+    /// The strips' right/left graphite asymmetry (`StripConfig::graphite_asymmetry`; 0:
+    /// symmetric, left out of records then).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub strip_asymmetry: f64,
 }
 
 /// One simulation's draw: its conditions and the installation randomness.
@@ -383,6 +401,7 @@ const SPEED_STREAM: u64 = 16;
 const STAGGER_STREAM: u64 = 17;
 const DISTURB_STREAM: u64 = 18;
 const MASS_STREAM: u64 = 19;
+const ASYMMETRY_STREAM: u64 = 20;
 // The sensors draw from streams 32 on (`process::SENSOR_STREAM`).
 
 impl Scenario {
@@ -438,6 +457,12 @@ impl Scenario {
         let installation = InstallationSample::draw(&self.installation, counts, st_amp, seed)?;
         let u: f64 = stream(seed, MASS_STREAM).gen();
         let strip_mass_factor = 1.0 + self.strip_mass_scatter * (2.0 * u - 1.0);
+        let strip_asymmetry = if self.strip_asymmetry_scatter == 0.0 {
+            0.0
+        } else {
+            let u: f64 = stream(seed, ASYMMETRY_STREAM).gen();
+            self.strip_asymmetry_scatter * (2.0 * u - 1.0)
+        };
         Ok(SimulationDraw {
             conditions: Conditions {
                 index,
@@ -448,6 +473,7 @@ impl Scenario {
                 st_ct,
                 disturbed,
                 strip_mass_factor,
+                strip_asymmetry,
             },
             installation,
             sensors: self.sensors,

@@ -279,14 +279,16 @@ impl<'p> StudyRun<'p> {
             .unwrap_or_else(|| SpeedProfile::constant(c.speed_kmh));
         let duration = line.duration_of(&speed.trajectory(line.run_start())?, lead);
         panhead_interaction_solver::check_run_steps(duration, setup.integration.dt)?;
-        let model: &'p FlexiblePantograph = if c.strip_mass_factor == 1.0 {
-            &study.panto
-        } else {
-            let mut config = setup.pantograph.clone();
-            config.strip.graphite.density *= c.strip_mass_factor;
-            config.strip.carrier.density *= c.strip_mass_factor;
-            models.alloc(FlexiblePantograph::new(&config)?)
-        };
+        let model: &'p FlexiblePantograph =
+            if c.strip_mass_factor == 1.0 && c.strip_asymmetry == 0.0 {
+                &study.panto
+            } else {
+                let mut config = setup.pantograph.clone();
+                config.strip.graphite.density *= c.strip_mass_factor;
+                config.strip.carrier.density *= c.strip_mass_factor;
+                config.strip.graphite_asymmetry += c.strip_asymmetry;
+                models.alloc(FlexiblePantograph::new(&config)?)
+            };
         let pantographs = vec![PantographRun {
             model,
             start: line.run_start(),
@@ -503,6 +505,7 @@ impl RunConfig {
                 st_ct: self.st_ct,
                 disturbed: self.disturbed.clone(),
                 strip_mass_factor: 1.0,
+                strip_asymmetry: 0.0,
             },
             installation,
             sensors: self.sensors,

@@ -154,3 +154,46 @@ fn a_recording_recorded_by_the_sensors_gives_the_datasets_rows() {
     let same = rec.recorded_by(&SensorModel::default(), 1).unwrap();
     assert!(same.acc == rec.acc && same.x_m == rec.x_m && same.t_s == rec.t_s);
 }
+
+#[test]
+fn an_asymmetric_strip_shifts_rt_stag_towards_its_lighter_side() {
+    // The right half of the graphite heavier: the right sensor moves less, its SAWP falls
+    // and `Rt_stag = log10(SAWP_right/SAWP_left)` falls on average along the run. The draw
+    // is on a stream of its own, so the rest of the run is the same.
+    let clean = short_sc1();
+    let mut worn = clean.clone();
+    worn.strip_asymmetry_scatter = 0.6;
+    let counts = clean.setup.counts().unwrap();
+    let (k, a) = (0..20u64)
+        .map(|k| {
+            (
+                k,
+                worn.draw(5, 300.0, k, counts)
+                    .unwrap()
+                    .conditions
+                    .strip_asymmetry,
+            )
+        })
+        .find(|(_, a)| *a > 0.3)
+        .expect("a draw with the right half heavier");
+    let draw = |s: &Scenario| s.draw(5, 300.0, k, counts).unwrap();
+    let (d0, d1) = (draw(&clean), draw(&worn));
+    assert_eq!(d0.installation, d1.installation);
+    assert_eq!(d0.conditions.st_amp, d1.conditions.st_amp);
+    assert_eq!(d0.conditions.strip_asymmetry, 0.0);
+    assert_eq!(d1.conditions.strip_asymmetry, a);
+    let (r0, r1) = (
+        simulate(&clean.setup, &d0, clean.faulty_threshold, false).unwrap(),
+        simulate(&worn.setup, &d1, worn.faulty_threshold, false).unwrap(),
+    );
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    for s in 0..2 {
+        let shift = mean(&r1.windows.strips[s].rt) - mean(&r0.windows.strips[s].rt);
+        assert!(
+            shift < -0.02,
+            "strip {s}: asymmetry {a:.2} moved Rt_stag by {shift:+.3}"
+        );
+    }
+    let bad = Scenario::from_toml_str("strip_asymmetry_scatter = 1.0\n").unwrap_err();
+    assert!(bad.to_string().contains("strip_asymmetry_scatter"), "{bad}");
+}

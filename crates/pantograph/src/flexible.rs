@@ -171,6 +171,10 @@ impl FlexiblePantograph {
             let b = model.strip_base(s);
             model.mass[(b, b)] = model.strip.mass;
             model.mass[(b + 1, b + 1)] = model.strip.inertia;
+            // Heave is at y = 0 and roll about the centre's axis: an asymmetric strip
+            // couples them by its first moment.
+            model.mass[(b, b + 1)] = model.strip.mass_moment_y;
+            model.mass[(b + 1, b)] = model.strip.mass_moment_y;
             for (k, mode) in model.strip.modes.iter().enumerate() {
                 let w = std::f64::consts::TAU * mode.frequency_hz;
                 model.mass[(b + 2 + k, b + 2 + k)] = 1.0;

@@ -30,6 +30,16 @@ pub struct StripConfig {
     pub band_elements: usize,
     /// Elements along each horn (≥ 1).
     pub horn_elements: usize,
+    /// Right/left asymmetry `a` of the graphite's mass, in (−1, 1): its density is
+    /// `(1 + a)` times the nominal on the right half of the band (`y > 0`) and `(1 − a)`
+    /// on the left, as a strip worn more on one side weighs; the total mass and the
+    /// stiffness stay. 0 (left out of files then) by default.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub graphite_asymmetry: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl Default for StripConfig {
@@ -41,6 +51,7 @@ impl Default for StripConfig {
             total_width: 1.62,
             band_elements: 40,
             horn_elements: 12,
+            graphite_asymmetry: 0.0,
         }
     }
 }
@@ -74,6 +85,14 @@ impl StripConfig {
                 allowed: format!("an even integer from 2 to {MAX_BAND_ELEMENTS}"),
             });
         }
+        let a = self.graphite_asymmetry;
+        if !(a.abs() < 1.0) {
+            return Err(PantographError::InvalidParameter {
+                field: "strip.graphite_asymmetry".into(),
+                value: a,
+                allowed: "in (−1, 1)".into(),
+            });
+        }
         if self.horn_elements == 0 || self.horn_elements > MAX_HORN_ELEMENTS {
             return Err(PantographError::InvalidParameter {
                 field: "strip.horn_elements".into(),
@@ -89,7 +108,13 @@ impl StripConfig {
         let half = self.graphite_length / 2.0;
         let radius = (self.total_width - self.graphite_length) / 2.0;
         let nb = self.band_elements;
-        let band = self.graphite.on(&self.carrier);
+        // The band's halves (an even count of elements: none straddles the centre).
+        let half_band = |sign: f64| {
+            let mut g = self.graphite.clone();
+            g.density *= 1.0 + sign * self.graphite_asymmetry;
+            g.on(&self.carrier)
+        };
+        let (left, right) = (half_band(-1.0), half_band(1.0));
         let horn = self.carrier.section();
         let mut nodes: Vec<(f64, f64)> = (0..=nb)
             .map(|i| (-half + self.graphite_length * i as f64 / nb as f64, 0.0))
@@ -98,7 +123,7 @@ impl StripConfig {
             .map(|i| Element {
                 a: i,
                 b: i + 1,
-                section: band,
+                section: if 2 * i < nb { left } else { right },
             })
             .collect();
         for side in [-1.0, 1.0] {
@@ -141,6 +166,10 @@ pub struct StripModel {
     pub inertia: f64,
     /// Height of the centre of mass relative to the band's axis (m, negative below).
     pub mass_centre_z: f64,
+    /// First moment of the mass about the strip's centre, `Σ m·y` (kg·m): the coupling of
+    /// heave and roll, 0 for a symmetric strip (`mass_moment_y / mass` is the lateral
+    /// position of the centre of mass).
+    pub mass_moment_y: f64,
     /// Flexible modes below the cutoff, by increasing frequency.
     pub modes: Vec<StripMode>,
     half_length: f64,
@@ -167,6 +196,13 @@ impl StripModel {
         let mass_centre_z = -(ty.transpose() * &m * &r0)[(0, 0)] / mass;
         let rc = frame.rigid(1, mass_centre_z);
         let inertia = (rc.transpose() * &m * &rc)[(0, 0)];
+        // Exactly 0 for the symmetric strip (its sums cancel only to rounding), so that a
+        // symmetric model keeps its bits.
+        let mass_moment_y = if config.graphite_asymmetry == 0.0 {
+            0.0
+        } else {
+            (tz.transpose() * &m * &rc)[(0, 0)]
+        };
         let all = frame.modes()?;
         let nb = config.band_elements;
         let mut modes = Vec::new();
@@ -198,6 +234,7 @@ impl StripModel {
             mass,
             inertia,
             mass_centre_z,
+            mass_moment_y,
             modes,
             half_length: config.graphite_length / 2.0,
             band_elements: nb,

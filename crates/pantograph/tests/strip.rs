@@ -162,3 +162,36 @@ fn a_partial_section_table_keeps_its_other_defaults() {
     assert_eq!(c.strip.graphite.density, d.strip.graphite.density);
     assert_eq!(c.strip.carrier, d.strip.carrier);
 }
+
+#[test]
+fn graphite_asymmetry_moves_the_centre_of_mass_by_hand() {
+    // Graphite density (1 ± a) on the band's right and left halves: the same mass, and a
+    // first moment of ρ_g·A_g·a·L²/4 about the centre (each half's mass a·ρ_g·A_g·L/2 more
+    // or less, at ±L/4), whatever the mesh.
+    let base = StripConfig::default();
+    let nominal = StripModel::new(&base, 300.0).unwrap();
+    assert_eq!(nominal.mass_moment_y, 0.0);
+    for a in [0.2, -0.35] {
+        let c = StripConfig {
+            graphite_asymmetry: a,
+            ..base.clone()
+        };
+        let s = StripModel::new(&c, 300.0).unwrap();
+        let g = &c.graphite;
+        let want = g.density * g.height * g.width * a * c.graphite_length.powi(2) / 4.0;
+        assert!((s.mass / nominal.mass - 1.0).abs() < 1e-12, "{a}");
+        assert!(
+            (s.mass_moment_y / want - 1.0).abs() < 1e-9,
+            "{a}: {} against {want}",
+            s.mass_moment_y
+        );
+    }
+    let bad = StripConfig {
+        graphite_asymmetry: 1.0,
+        ..base
+    };
+    assert!(StripModel::new(&bad, 300.0)
+        .unwrap_err()
+        .to_string()
+        .contains("graphite_asymmetry"));
+}
