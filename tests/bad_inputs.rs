@@ -689,6 +689,24 @@ const CASES: &[Case] = &[
         no_output: Some("rp2"),
     },
     Case {
+        files: &[("rpc1.toml", "[conditions]\nstrip_mass_scatter = 0.7\n")],
+        args: &["reproduce", "--config", "{d}/rpc1.toml", "--out", "{d}/rpc1"],
+        needle: "strip_mass_scatter",
+        no_output: Some("rpc1"),
+    },
+    Case {
+        files: &[("rpc2.toml", "[conditions.sensors]\nbits = 1\n")],
+        args: &["reproduce", "--config", "{d}/rpc2.toml", "--out", "{d}/rpc2"],
+        needle: "bits",
+        no_output: Some("rpc2"),
+    },
+    Case {
+        files: &[("rpc3.toml", "[conditions]\nwear = 1\n")],
+        args: &["reproduce", "--config", "{d}/rpc3.toml", "--out", "{d}/rpc3"],
+        needle: "wear",
+        no_output: Some("rpc3"),
+    },
+    Case {
         files: &[("rp3.toml", "[runs]\nsc1 = 2\nsc2 = 2\nsc3 = 1\n")],
         args: &["reproduce", "--config", "{d}/rp3.toml", "--out", "{d}/rp3"],
         needle: "runs.sc1",

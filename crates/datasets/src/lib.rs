@@ -85,7 +85,8 @@ pub use process::{
 pub use recording::{Recording, RecordingColumns, RecordingMeta};
 pub use runner::{run_cases, RunCase};
 pub use scenario::{
-    simulation_seed, Conditions, Scenario, SimulationDraw, SpeedVariation, StaggerDraw,
+    simulation_seed, Conditions, RecordingConditions, Scenario, SimulationDraw, SpeedVariation,
+    StaggerDraw,
 };
 pub use simulation::{
     detect_arms, simulate, simulate_installed, table3_names, table3_of, table4_feature_names,

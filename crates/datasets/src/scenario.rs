@@ -212,6 +212,38 @@ impl Default for Scenario {
     }
 }
 
+/// What a scenario's runs are recorded under beyond the paper's ideal conditions: a speed
+/// that varies, strips of scattered mass and asymmetry, a monitoring train's sensors. The
+/// `[conditions]` of a reproduce profile, applied to each of its scenarios; the paper's
+/// constant speed, nominal strips and ideal signals by default.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RecordingConditions {
+    /// [`Scenario::speed_variation`].
+    pub speed_variation: SpeedVariation,
+    /// [`Scenario::strip_mass_scatter`].
+    pub strip_mass_scatter: f64,
+    /// [`Scenario::strip_asymmetry_scatter`].
+    pub strip_asymmetry_scatter: f64,
+    /// [`Scenario::sensors`].
+    pub sensors: SensorModel,
+}
+
+impl RecordingConditions {
+    /// Whether these are the paper's conditions (every field at its default).
+    pub fn is_paper(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// `scenario` recorded under these conditions (its own setting of each replaced).
+    pub fn apply(&self, scenario: &mut Scenario) {
+        scenario.speed_variation = self.speed_variation;
+        scenario.strip_mass_scatter = self.strip_mass_scatter;
+        scenario.strip_asymmetry_scatter = self.strip_asymmetry_scatter;
+        scenario.sensors = self.sensors;
+    }
+}
+
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }

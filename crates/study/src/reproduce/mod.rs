@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
 
-use panhead_datasets::{generate, DatasetSpec, GenerateOptions, Manifest, Scenario};
+use panhead_datasets::{generate, DatasetSpec, GenerateOptions, Manifest};
 use panhead_ml::{Confusion, CvReport, Importance, ScoreReport};
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 
@@ -439,8 +439,7 @@ fn datasets(
                 .into_iter()
                 .zip([profile.runs.sc1, profile.runs.sc2, profile.runs.sc3])
         {
-            let mut scenario = Scenario::preset(sc).expect("a preset");
-            scenario.setup = profile.setup.clone();
+            let scenario = profile.scenario(sc);
             let spec = DatasetSpec {
                 scenario,
                 speed_kmh: speed,

@@ -1,6 +1,6 @@
 //! The study's sizes: the `smoke`, `quick` and `paper` profiles, or one from a TOML file.
 
-use panhead_datasets::StudySetup;
+use panhead_datasets::{RecordingConditions, Scenario, StudySetup};
 use serde::{Deserialize, Serialize};
 
 use crate::error::StudyError;
@@ -62,6 +62,12 @@ pub struct Profile {
     pub fig17_runs: usize,
     /// The line, pantograph, integration and processing of every simulation.
     pub setup: StudySetup,
+    /// What every scenario's runs are recorded under (`[conditions]`: `speed_variation`,
+    /// `strip_mass_scatter`, `strip_asymmetry_scatter`, `[conditions.sensors]`), so that
+    /// the models learn from a monitoring train's signals; the paper's ideal conditions by
+    /// default (left out of files then). The figures' own runs keep the paper's.
+    #[serde(skip_serializing_if = "RecordingConditions::is_paper")]
+    pub conditions: RecordingConditions,
 }
 
 impl Default for Profile {
@@ -92,6 +98,7 @@ impl Profile {
             sweep_speeds_kmh: vec![100.0, 200.0, 300.0],
             fig17_runs: 3,
             setup: StudySetup::default(),
+            conditions: RecordingConditions::default(),
         }
     }
 
@@ -236,6 +243,54 @@ impl Profile {
                 "1 to 100",
             );
         }
+        // The conditions as the scenarios will take them, before any run.
+        let scenario = self.scenario("sc1");
+        scenario
+            .validate()
+            .map_err(|e| StudyError::Usage(format!("profile `conditions` or `setup`: {e}")))?;
         Ok(())
+    }
+
+    /// The preset scenario `name` (`sc1`, `sc2`, `sc3`) as this profile runs it: its
+    /// setup and its recording conditions.
+    pub fn scenario(&self, name: &str) -> Scenario {
+        let mut scenario = Scenario::preset(name).expect("a preset");
+        scenario.setup = self.setup.clone();
+        self.conditions.apply(&mut scenario);
+        scenario
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recording_conditions_reach_every_scenario_and_are_checked() {
+        // The paper's conditions are left out of the file, so stored profiles keep their
+        // bytes.
+        let plain = serde_json::to_string(&Profile::quick()).unwrap();
+        assert!(!plain.contains("conditions"));
+        let p: Profile = toml::from_str(
+            "name = \"mixed\"\n[conditions]\nstrip_mass_scatter = 0.2\n\
+             speed_variation = { shape = \"ramp\", change = 0.2 }\n\
+             [conditions.sensors]\ngain_error = 0.05\nnoise_rms = 0.1\n",
+        )
+        .unwrap();
+        p.validate().unwrap();
+        for sc in ["sc1", "sc2", "sc3"] {
+            let s = p.scenario(sc);
+            let preset = Scenario::preset(sc).unwrap();
+            assert_eq!(s.strip_mass_scatter, 0.2);
+            assert_eq!(s.sensors.gain_error, 0.05);
+            assert!(!s.speed_variation.is_none());
+            assert_eq!(s.disturbed_arms, preset.disturbed_arms, "{sc}");
+        }
+        assert!(serde_json::to_string(&p).unwrap().contains("conditions"));
+        let mut bad = p.clone();
+        bad.conditions.strip_mass_scatter = 0.7;
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains("strip_mass_scatter"), "{e}");
+        assert!(toml::from_str::<Profile>("[conditions]\nwear = 1\n").is_err());
     }
 }
