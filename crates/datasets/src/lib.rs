@@ -3,7 +3,9 @@
 //! The paper's study above the solver (Blanco et al. 2022, §§3–5): the line (the EN 50318
 //! simple catenary over 14 spans, 770 m, 13 steady arms), runs of the flexible-strip
 //! pantograph on it in batches over all cores, the signal pipeline from strip
-//! accelerations to windowed SAWP and `Rt_stag`, and the paper's trend figures as checks.
+//! accelerations to windowed SAWP and `Rt_stag`, the paper's trend figures as checks, and
+//! each strip's mass from its first bending mode ([`strip_mass`], checked by
+//! [`validate_strip_mass`]).
 //!
 //! ## Conventions
 //! - SI units; `x` along the line, `y` to the right looking towards +x (a wire at `+y`
