@@ -145,6 +145,30 @@ pub fn simulate_all(
     })
 }
 
+/// [`simulate_all`] whose results are what `each(k, draw, result)` makes of each run, in
+/// run order whatever order the runs finish in.
+pub fn simulate_ordered<T: Send>(
+    setup: &StudySetup,
+    faulty_threshold: f64,
+    count: usize,
+    draw: &(dyn Fn(usize) -> Result<SimulationDraw, DatasetError> + Sync),
+    options: &BatchOptions,
+    each: &(dyn Fn(usize, SimulationDraw, SimulationResult) -> Result<T, DatasetError> + Sync),
+) -> Result<Vec<T>, DatasetError> {
+    let rows: Mutex<Vec<Option<T>>> = Mutex::new((0..count).map(|_| None).collect());
+    simulate_all(setup, faulty_threshold, count, draw, options, &|k, d, r| {
+        let row = each(k, d, r)?;
+        rows.lock().expect("rows lock")[k] = Some(row);
+        Ok(())
+    })?;
+    Ok(rows
+        .into_inner()
+        .expect("rows lock")
+        .into_iter()
+        .map(|r| r.expect("every run consumed"))
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

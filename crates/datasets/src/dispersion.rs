@@ -12,7 +12,7 @@ use panhead_ocl_model::installation::WearConfig;
 use panhead_ocl_model::InstallationConfig;
 use serde::{Deserialize, Serialize};
 
-use crate::batch::{simulate_all, BatchOptions};
+use crate::batch::{simulate_ordered, BatchOptions};
 use crate::error::DatasetError;
 use crate::scenario::{Scenario, StaggerDraw};
 use crate::simulation::StudySetup;
@@ -153,9 +153,8 @@ pub fn dispersion(
                 ..Scenario::default()
             };
             scenario.validate()?;
-            let rows = std::sync::Mutex::new(vec![None; config.runs]);
             let draw = |k: usize| scenario.draw(config.seed, speed, k as u64, counts);
-            simulate_all(
+            let rows = simulate_ordered(
                 setup,
                 scenario.faulty_threshold,
                 config.runs,
@@ -165,28 +164,21 @@ pub fn dispersion(
                     lanes: None,
                     keep_run: false,
                 },
-                &|k, _, r| {
+                &|_, _, r| {
                     let near = |x: f64| nearest(&r.windows.centre, x);
                     let arms: Vec<usize> = r.arms.iter().map(|a| near(a.x_m)).collect();
                     let rt = [&r.windows.strips[0].rt, &r.windows.strips[1].rt];
-                    rows.lock().expect("rows lock")[k] = Some((
-                        r.windows.centre.clone(),
-                        arms,
-                        [rt[0].clone(), rt[1].clone()],
-                    ));
                     progress(
                         done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
                         total,
                     );
-                    Ok(())
+                    Ok((
+                        r.windows.centre.clone(),
+                        arms,
+                        [rt[0].clone(), rt[1].clone()],
+                    ))
                 },
             )?;
-            let rows: Vec<_> = rows
-                .into_inner()
-                .expect("rows lock")
-                .into_iter()
-                .map(|r| r.expect("every run consumed"))
-                .collect();
             cases.push(summarise(randomness, speed, &rows)?);
         }
     }

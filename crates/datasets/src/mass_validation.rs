@@ -3,13 +3,11 @@
 //! draws them) with each run's strips weighed `1 + s·U(−1, 1)`, recorded by the chosen
 //! sensors, at each speed; `panhead validate strip-mass`.
 
-use std::sync::Mutex;
-
 use panhead_pantograph::FlexiblePantograph;
 use panhead_sensor::SensorModel;
 use serde::{Deserialize, Serialize};
 
-use crate::batch::{simulate_all, BatchOptions};
+use crate::batch::{simulate_ordered, BatchOptions};
 use crate::error::{check, DatasetError};
 use crate::process::Processor;
 use crate::scenario::Scenario;
@@ -114,9 +112,8 @@ pub fn validate_strip_mass(
     let done = std::sync::atomic::AtomicUsize::new(0);
     let mut checks = Vec::with_capacity(config.speeds.len());
     for &speed in &config.speeds {
-        let rows: Mutex<Vec<Option<Row>>> = Mutex::new(vec![None; config.runs]);
         let draw = |k: usize| scenario.draw(config.seed, speed, k as u64, counts);
-        simulate_all(
+        let rows: Vec<Row> = simulate_ordered(
             &config.setup,
             scenario.faulty_threshold,
             config.runs,
@@ -126,7 +123,7 @@ pub fn validate_strip_mass(
                 lanes: None,
                 keep_run: true,
             },
-            &|k, draw, result| {
+            &|_, draw, result| {
                 let out = result.run.as_ref().expect("kept run");
                 let (dt, strips) =
                     processor.recorded_strips(out, 0, &draw.sensors, draw.conditions.seed)?;
@@ -138,25 +135,18 @@ pub fn validate_strip_mass(
                     ],
                     dt,
                 )?;
-                rows.lock().expect("rows lock")[k] = Some([
-                    draw.conditions.strip_mass_factor,
-                    e.leading.factor,
-                    e.trailing.factor,
-                    e.factor,
-                ]);
                 progress(
                     done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
                     total,
                 );
-                Ok(())
+                Ok([
+                    draw.conditions.strip_mass_factor,
+                    e.leading.factor,
+                    e.trailing.factor,
+                    e.factor,
+                ])
             },
         )?;
-        let rows: Vec<Row> = rows
-            .into_inner()
-            .expect("rows lock")
-            .into_iter()
-            .map(|r| r.expect("every run consumed"))
-            .collect();
         checks.push(summarise(speed, &rows));
     }
     Ok(checks)

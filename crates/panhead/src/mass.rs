@@ -1,6 +1,5 @@
 //! `panhead validate strip-mass`: the strip-mass estimate against the simulated mass.
 
-use std::io::IsTerminal;
 use std::path::Path;
 
 use panhead_datasets::{validate_strip_mass, MassValidation, MASS_RMSE_MAX};
@@ -34,15 +33,7 @@ pub fn run(
     v.seed = overrides.seed.unwrap_or(v.seed);
     v.setup.validate()?;
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let tty = std::io::stderr().is_terminal();
-    let progress = |done: usize, total: usize| {
-        if tty {
-            crate::output::note_inline(format_args!("\rruns done: {done}/{total}"));
-            if done == total {
-                crate::output::note(format_args!(""));
-            }
-        }
-    };
+    let progress = crate::output::runs_progress();
     let checks = validate_strip_mass(&v, threads, &progress)?;
     let passed = checks.iter().all(|c| c.pass);
     if json {

@@ -1,7 +1,5 @@
 //! `panhead validate stagger`: the paper's trend figures as checks.
 
-use std::io::IsTerminal;
-
 use std::path::Path;
 
 use panhead_datasets::{validate_stagger, StaggerValidation, StudySetup, TrendCheck};
@@ -35,15 +33,7 @@ pub fn run(
         d.runs = dispersion_runs;
     }
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let tty = std::io::stderr().is_terminal();
-    let progress = |done: usize, total: usize| {
-        if tty {
-            crate::output::note_inline(format_args!("\rruns done: {done}/{total}"));
-            if done == total {
-                crate::output::note(format_args!(""));
-            }
-        }
-    };
+    let progress = crate::output::runs_progress();
     let report = validate_stagger(&config, threads, &progress)?;
     let checks = &report.checks;
     let passed = checks.iter().filter(|c| c.pass).count();

@@ -53,6 +53,20 @@ pub fn note_inline(args: fmt::Arguments<'_>) {
     let _ = e.write_fmt(args).and_then(|()| e.flush());
 }
 
+/// A `progress(done, total)` for batches of runs: `runs done: N/M` redrawn on stderr when
+/// it is a terminal, nothing otherwise.
+pub fn runs_progress() -> impl Fn(usize, usize) + Sync {
+    let tty = std::io::IsTerminal::is_terminal(&io::stderr());
+    move |done, total| {
+        if tty {
+            note_inline(format_args!("\rruns done: {done}/{total}"));
+            if done == total {
+                note(format_args!(""));
+            }
+        }
+    }
+}
+
 /// Writes `bytes` to `path` through a temporary name in the same folder and a rename, so
 /// an interrupted write never leaves a partial file.
 pub fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), StudyError> {
