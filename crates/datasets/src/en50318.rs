@@ -20,6 +20,7 @@ use rustfft::FftPlanner;
 use serde::Serialize;
 
 use nalgebra::{DMatrix, DVector};
+use panhead_ocl_model::validation::verdict;
 use panhead_ocl_model::{Catenary, CatenaryConfig};
 use panhead_pantograph::{
     ContactPoint, LumpedConfig, LumpedPantograph, Pantograph, PantographError, Sensor,
@@ -189,6 +190,46 @@ impl Check {
     /// Whether the value lies in its range.
     pub fn pass(&self) -> bool {
         self.value >= self.min && self.value <= self.max
+    }
+}
+
+/// The table `panhead validate en50318` prints: the case, each value beside its range,
+/// and how many lie in range.
+pub struct En50318Table<'a> {
+    /// The case the values come from.
+    pub case: &'a Case,
+    /// Its values ([`run_all`]).
+    pub checks: &'a [Check],
+}
+
+impl std::fmt::Display for En50318Table<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let case = self.case;
+        writeln!(f, "EN 50318:2018 dynamic validation (paper Table 7)")?;
+        writeln!(
+            f,
+            "{} spans, two EN 50318 pantographs {} m apart, section {}–{} m, all quantities filtered 0–20 Hz\n",
+            case.catenary.geometry.spans, case.spacing, case.section.0, case.section.1
+        )?;
+        writeln!(
+            f,
+            "{:>6} {:<9} {:<15} {:>9} {:>17}  result",
+            "km/h", "pantograph", "quantity", "value", "range"
+        )?;
+        for c in self.checks {
+            writeln!(
+                f,
+                "{:>6} {:<9} {:<15} {:>9.1} {:>17}  {}",
+                c.speed_kmh,
+                c.pantograph,
+                c.quantity,
+                c.value,
+                format!("[{}, {}]", c.min, c.max),
+                verdict(c.pass())
+            )?;
+        }
+        let passed = self.checks.iter().filter(|c| c.pass()).count();
+        write!(f, "\n{passed} of {} values in range", self.checks.len())
     }
 }
 

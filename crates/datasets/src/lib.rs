@@ -61,6 +61,7 @@ mod parquet_read;
 mod pool;
 pub mod process;
 pub mod recording;
+pub mod run_config;
 pub mod runner;
 pub mod scenario;
 mod setup;
@@ -72,14 +73,17 @@ pub mod table;
 pub mod trends;
 
 pub use dataset::{
-    bench, generate, generate_until, info, merge, records, write_atomic, DatasetSpec,
-    DetectionStats, GenerateOptions, Manifest, RunRecord, Shard, SpeedBench,
+    bench, generate, generate_until, info, merge, records, study_bench, study_lane_width,
+    write_atomic, DatasetSpec, DetectionStats, FolderInfo, GenerateOptions, Manifest, RunRecord,
+    Shard, SpeedBench, StudyBench,
 };
 pub use diagnosis::{recording_sections, RecordingSection, SectionLayout};
 pub use dispersion::{dispersion, DispersionCase, DispersionConfig, Randomness};
 pub use error::DatasetError;
 pub use line::{Line, LineConfig};
-pub use mass_validation::{validate_strip_mass, MassCheck, MassValidation, MASS_RMSE_MAX};
+pub use mass_validation::{
+    validate_strip_mass, MassCheck, MassTable, MassValidation, MASS_RMSE_MAX,
+};
 pub use process::{
     interference_band, Processing, Processor, RunWindows, SensorMap, StripInput, StripTrace,
     BAND_CLEARANCE, DEFAULT_BAND, STRIPS,
@@ -97,6 +101,6 @@ pub use simulation::{
 };
 pub use strip_mass::{estimate_strip_mass, StripMass, StripMassEstimate};
 pub use trends::{
-    measure, speed_sweep, validate_stagger, StaggerReport, StaggerValidation, TraceMeasures,
-    TrendCheck, TrendSeries,
+    known_disagreement, measure, speed_sweep, validate_stagger, StaggerReport, StaggerTable,
+    StaggerValidation, TraceMeasures, TrendCheck, TrendSeries,
 };

@@ -3,6 +3,7 @@
 //! draws them) with each run's strips weighed `1 + s·U(−1, 1)`, recorded by the chosen
 //! sensors, at each speed; `panhead validate strip-mass`.
 
+use panhead_ocl_model::validation::verdict;
 use panhead_pantograph::FlexiblePantograph;
 use panhead_sensor::SensorModel;
 use serde::{Deserialize, Serialize};
@@ -72,6 +73,51 @@ pub struct MassCheck {
     pub strip_rmse: [f64; 2],
     /// Whether `rmse` ≤ [`MASS_RMSE_MAX`].
     pub pass: bool,
+}
+
+/// The table `panhead validate strip-mass` prints: per speed the RMSE, bias and worst
+/// error of the estimate, and the verdict.
+pub struct MassTable<'a> {
+    /// What was run.
+    pub config: &'a MassValidation,
+    /// Its results ([`validate_strip_mass`]).
+    pub checks: &'a [MassCheck],
+}
+
+impl std::fmt::Display for MassTable<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "Strip mass from each strip's first bending mode against the simulated mass \
+             (Scenario 1, strips weighed 1 ± {} uniform, seed {}); errors relative to the true mass",
+            self.config.scatter, self.config.seed
+        )?;
+        writeln!(
+            f,
+            "{:>6} {:>5} {:>9} {:>9} {:>9} {:>18}  result",
+            "km/h", "runs", "RMSE", "bias", "worst", "leading/trailing"
+        )?;
+        for c in self.checks {
+            writeln!(
+                f,
+                "{:>6} {:>5} {:>8.2}% {:>+8.2}% {:>+8.2}% {:>8.2}%/{:>7.2}%  {}",
+                c.speed_kmh,
+                c.runs,
+                100.0 * c.rmse,
+                100.0 * c.bias,
+                100.0 * c.worst,
+                100.0 * c.strip_rmse[0],
+                100.0 * c.strip_rmse[1],
+                verdict(c.pass)
+            )?;
+        }
+        let all = if self.checks.iter().all(|c| c.pass) {
+            "all speeds pass"
+        } else {
+            "SOME SPEEDS FAIL"
+        };
+        write!(f, "\n{all} (RMSE at most {:.0} %)", 100.0 * MASS_RMSE_MAX)
+    }
 }
 
 /// One run's truth and estimates (true factor, leading, trailing, mean).

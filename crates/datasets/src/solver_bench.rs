@@ -39,6 +39,35 @@ pub struct SolverBench {
     pub dt: f64,
 }
 
+/// The lines `panhead bench` prints.
+impl std::fmt::Display for SolverBench {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "770 m (14 spans, {} DoFs) at 300 km/h, one flexible-strip pantograph, dt = {} ms, {} steps",
+            self.dofs,
+            1e3 * self.dt,
+            self.steps
+        )?;
+        writeln!(
+            f,
+            "single run: {:.1} µs per step, real-time factor {:.2}",
+            self.single_us_per_step, self.single_real_time_factor
+        )?;
+        writeln!(
+            f,
+            "batch of {} runs sharing the factorization: {:.1} µs per step and run, real-time factor {:.2} (one core)",
+            self.batch_runs, self.us_per_step, self.real_time_factor
+        )?;
+        writeln!(
+            f,
+            "the passes covered {:.0} % of the rows (the line ahead of the wave front is at rest)",
+            100.0 * self.rows_in_passes
+        )?;
+        write!(f, "peak memory: {:.0} MB", self.peak_rss_mb)
+    }
+}
+
 /// Peak resident memory of this process (MB), NaN where `/proc/self/status` cannot say.
 pub fn peak_rss_mb() -> f64 {
     std::fs::read_to_string("/proc/self/status")

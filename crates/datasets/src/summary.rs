@@ -74,3 +74,31 @@ pub fn run_summary(
         strip_mass: mass.ok(),
     })
 }
+
+/// Writes one run's folder as `panhead simulate` does: `signals` and `windows` (`.csv` and
+/// `.parquet`) and `summary.json` ([`run_summary`]), each to a temporary name and renamed.
+/// `result` must hold its run ([`simulate`](crate::simulate) with `keep_run`).
+pub fn write_run_folder(
+    dir: &std::path::Path,
+    setup: &StudySetup,
+    draw: &SimulationDraw,
+    result: &SimulationResult,
+) -> Result<(), DatasetError> {
+    let run = result
+        .run
+        .as_ref()
+        .ok_or_else(|| DatasetError::InvalidParameter {
+            field: "keep_run".into(),
+            value: 0.0,
+            allowed: "true: the run's signals are written".into(),
+        })?;
+    crate::output::signals_table(run, &result.stagger)?.write(dir, "signals")?;
+    crate::output::windows_table(&result.windows)?.write(dir, "windows")?;
+    let summary = run_summary(setup, draw, result)?;
+    // Through a `Value`, whose maps sort their keys: the file as it always was.
+    let json = |e: serde_json::Error| DatasetError::Parse(e.to_string());
+    let mut text =
+        serde_json::to_vec_pretty(&serde_json::to_value(&summary).map_err(json)?).map_err(json)?;
+    text.push(b'\n');
+    crate::files::write_atomic(&dir.join("summary.json"), &text)
+}

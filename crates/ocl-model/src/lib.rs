@@ -42,6 +42,7 @@
 pub mod banded;
 pub mod beam;
 pub mod config;
+mod design;
 mod error;
 pub mod installation;
 mod layout;

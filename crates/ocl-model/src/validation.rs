@@ -88,12 +88,87 @@ pub struct StaticReport {
     pub droppers: Vec<LengthCheck>,
     /// Support and droppers 1–5.
     pub elasticity: Vec<ElasticityCheck>,
+    /// Spans of the validated catenary (shown in the table, not in the JSON).
+    #[serde(skip)]
+    pub spans: usize,
 }
 
 impl StaticReport {
     /// Whether every check passes.
     pub fn passed(&self) -> bool {
         self.droppers.iter().all(|d| d.pass) && self.elasticity.iter().all(|e| e.pass)
+    }
+}
+
+/// `pass` or `FAIL`, the verdict column of every validation table.
+pub fn verdict(pass: bool) -> &'static str {
+    if pass {
+        "pass"
+    } else {
+        "FAIL"
+    }
+}
+
+/// The table `panhead validate static` prints: Table 6's lengths and elasticities beside
+/// the standard's and the paper's, and the overall verdict.
+impl std::fmt::Display for StaticReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "Static validation of the simple AC catenary (EN 50318, paper Table 6)"
+        )?;
+        writeln!(
+            f,
+            "central span of {} spans; elasticity under a {ELASTICITY_FORCE} N uplift force\n",
+            self.spans
+        )?;
+        writeln!(
+            f,
+            "Dropper lengths [mm], tolerance ±{LENGTH_TOLERANCE_MM} mm"
+        )?;
+        let head = |f: &mut std::fmt::Formatter<'_>, first: &str| {
+            writeln!(
+                f,
+                "{first:<10}{:>10}{:>10}{:>10}{:>10}  result",
+                "model", "standard", "paper", "error"
+            )
+        };
+        head(f, "dropper")?;
+        for d in &self.droppers {
+            writeln!(
+                f,
+                "{:<10}{:>10.1}{:>10.0}{:>10.0}{:>+10.1}  {}",
+                d.index,
+                d.length_mm,
+                d.standard_mm,
+                d.paper_mm,
+                d.error_mm,
+                verdict(d.pass)
+            )?;
+        }
+        writeln!(
+            f,
+            "\nElasticity [mm/N], tolerance ±{ELASTICITY_TOLERANCE} mm/N"
+        )?;
+        head(f, "position")?;
+        for e in &self.elasticity {
+            writeln!(
+                f,
+                "{:<10}{:>10.3}{:>10.3}{:>10.3}{:>+10.3}  {}",
+                e.position.to_string(),
+                e.mm_per_n,
+                e.standard_mm_per_n,
+                e.paper_mm_per_n,
+                e.error_mm_per_n,
+                verdict(e.pass)
+            )?;
+        }
+        let overall = if self.passed() {
+            "all checks pass"
+        } else {
+            "SOME CHECKS FAIL"
+        };
+        write!(f, "\n{overall}")
     }
 }
 
@@ -160,5 +235,6 @@ pub fn static_validation(config: &CatenaryConfig) -> Result<StaticReport, OclErr
     Ok(StaticReport {
         droppers,
         elasticity,
+        spans: config.geometry.spans,
     })
 }

@@ -27,12 +27,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod data;
-mod dynamic;
-mod mass;
 mod ml;
 mod pantograph;
 mod sawp;
-mod stagger;
 mod validate;
 
 // The study (`reproduce`, `infer`) and its error, output and signal helpers live in the
@@ -57,7 +54,7 @@ enum Command {
     /// Validate the models against EN 50318 and the paper.
     Validate {
         #[command(subcommand)]
-        what: Validation,
+        what: validate::Validation,
     },
     /// Speed of the interaction solver on the paper's simulation (770 m at 300 km/h): one
     /// run alone, then a batch of 8 runs sharing the factorization.
@@ -125,112 +122,12 @@ enum Command {
     },
 }
 
-#[derive(Debug, Subcommand)]
-enum Validation {
-    /// Dynamic validation (EN 50318:2018, paper Table 7): two pantographs at 275 and 320 km/h.
-    En50318 {
-        /// Print a JSON array of `{speed_kmh, pantograph, quantity, value, min, max}`.
-        #[arg(long)]
-        json: bool,
-    },
-    /// The stagger's trace against the paper's trend figures (Figs. 8, 10, 11, 13–15, 18b
-    /// and steady-arm detection, §5.1.3) on the 14-span line with the flexible-strip
-    /// pantograph, and Fig. 17's dispersion under the installation's randomness; about ten
-    /// minutes on two cores. Exit 0 when every check passes, 1 when one fails.
-    Stagger {
-        /// Study setup (TOML: `line`, `pantograph`, `integration`, `processing`, as in a
-        /// scenario's `[setup]`); defaults to the paper's.
-        #[arg(long)]
-        setup: Option<PathBuf>,
-        /// Simulations per case and speed of Fig. 17 (at least 2; 0 leaves Fig. 17 out).
-        #[arg(long, default_value_t = panhead_datasets::DispersionConfig::default().runs)]
-        dispersion_runs: usize,
-        /// Print a JSON array of `{figure, quantity, speed_kmh, value, paper, min, max,
-        /// pass}` (`paper`, `min` or `max` null where the paper gives no number or the
-        /// range is open on that side).
-        #[arg(long)]
-        json: bool,
-    },
-    /// The strip-mass estimate (each strip's first bending mode, as `infer` reports it)
-    /// against the simulated mass: Scenario 1's runs with the strips weighed 1 ± `scatter`
-    /// at each speed. Exit 0 when the RMSE is at most 5 % at every speed, 1 otherwise.
-    StripMass {
-        /// Settings (TOML): `speeds`, `runs`, `scatter`, `seed`, `[sensors]` and `[setup]`
-        /// as in a scenario; the flags below override it.
-        #[arg(long)]
-        config: Option<PathBuf>,
-        /// Runs per speed, 2 to 10000 [default: 12].
-        #[arg(long)]
-        runs: Option<usize>,
-        /// Nominal speeds (km/h), comma-separated [default: 100,200,300].
-        #[arg(long, value_delimiter = ',')]
-        speeds: Option<Vec<f64>>,
-        /// Mass scatter `s`: each run's strips weigh `1 + s·U(−1, 1)` times the model's, in
-        /// [0, 0.5) [default: 0.2].
-        #[arg(long, allow_negative_numbers = true)]
-        scatter: Option<f64>,
-        /// Dataset seed of the runs [default: 1].
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Print a JSON array of `{speed_kmh, runs, rmse, bias, worst, strip_rmse, pass}`
-        /// (errors relative to the true mass; `strip_rmse` leading, trailing).
-        #[arg(long)]
-        json: bool,
-    },
-    /// Static validation of the catenary (paper Table 6): dropper lengths and elasticity.
-    Static {
-        /// Catenary configuration (TOML); defaults to the EN 50318 simple AC catenary.
-        #[arg(long)]
-        config: Option<PathBuf>,
-        /// Print one JSON object instead of the table: `{droppers: [{index, length_mm,
-        /// standard_mm, paper_mm, error_mm, pass}], elasticity: [{position, mm_per_n,
-        /// standard_mm_per_n, paper_mm_per_n, error_mm_per_n, pass}]}`, `position` being
-        /// `"support"` or the dropper number.
-        #[arg(long)]
-        json: bool,
-    },
-}
-
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let mut out = output::Out::stdout();
     let result = match cli.command {
-        Command::Validate {
-            what: Validation::Static { config, json },
-        } => validate::run_static(config.as_deref(), json, &mut out),
-        Command::Validate {
-            what:
-                Validation::Stagger {
-                    setup,
-                    dispersion_runs,
-                    json,
-                },
-        } => stagger::run(setup.as_deref(), dispersion_runs, json, &mut out),
-        Command::Validate {
-            what:
-                Validation::StripMass {
-                    config,
-                    runs,
-                    speeds,
-                    scatter,
-                    seed,
-                    json,
-                },
-        } => mass::run(
-            config.as_deref(),
-            mass::Overrides {
-                runs,
-                speeds,
-                scatter,
-                seed,
-            },
-            json,
-            &mut out,
-        ),
-        Command::Validate {
-            what: Validation::En50318 { json },
-        } => dynamic::run_en50318(json, &mut out),
-        Command::Bench { json } => dynamic::run_bench(json, &mut out),
+        Command::Validate { what } => validate::run(what, &mut out),
+        Command::Bench { json } => validate::run_bench(json, &mut out),
         Command::Ml { what } => ml::run(what, &mut out),
         Command::Simulate(args) => data::run_simulate(args, &mut out),
         Command::Dataset { what } => data::run_dataset(what, &mut out),

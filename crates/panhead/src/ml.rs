@@ -5,10 +5,9 @@ use crate::output::Out;
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use panhead_ml::{
-    AutoMlParams, ClassificationMetrics, CvReport, Dataset, Features, FoldAssignment, Progress,
-    Task, TrainedModel,
+    predictions_csv, AutoMlParams, Dataset, Features, FoldAssignment, Progress, ScoreTable, Task,
+    TrainedModel,
 };
-use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -106,7 +105,7 @@ pub fn run(cmd: MlCommand, out: &mut Out) -> Result<bool, CliError> {
         MlCommand::Cv(args) => {
             let (data, params) = load(&args)?;
             let report = with_progress(|p| panhead_ml::cross_validate(&data, &params, p))?;
-            print_report(&report, args.json, out)?;
+            out.report(args.json, &report.to_json(), &report)?;
         }
         MlCommand::Train { search, save } => {
             // The destination is checked before the search, not after it.
@@ -114,7 +113,7 @@ pub fn run(cmd: MlCommand, out: &mut Out) -> Result<bool, CliError> {
             let (data, params) = load(&search)?;
             let (report, model) = with_progress(|p| panhead_ml::train(&data, &params, p))?;
             model.save(&save)?;
-            print_report(&report, search.json, out)?;
+            out.report(search.json, &report.to_json(), &report)?;
             if !search.json {
                 out.line(format_args!("saved {} to {}", model.leader, save.display()))?;
             }
@@ -179,148 +178,13 @@ fn score(
 ) -> Result<(), CliError> {
     let model = TrainedModel::load(model)?;
     let data = Dataset::from_csv_columns(data, &model.features, &model.target, model.task)?;
-    let s = panhead_ml::score(
-        &model,
-        &data,
-        AutoMlParams::default().bootstrap_resamples,
-        seed,
-    )?;
-    if as_json {
-        let mut obj = json!({"task": s.task, "target": s.target, "rows": s.rows});
-        if let Some(m) = &s.regression {
-            obj["rmse"] = json!(m.rmse);
-            obj["rmse_ci95"] = json!(m.rmse_ci95);
-        }
-        if let Some(m) = &s.classification {
-            classification_json(&mut obj, m);
-        }
-        if let Some((t, c)) = &s.at_model_threshold {
-            obj["threshold"] = json!(t);
-            obj["confusion"] = json!(c);
-        }
-        return out.json(&obj);
-    }
-    out.line(format_args!(
-        "{} rows scored with {} (target {})",
-        s.rows, model.leader, s.target
-    ))?;
-    if let Some(m) = &s.regression {
-        out.line(format_args!(
-            "RMSE {:.5}, CI95 [{:.5}, {:.5}]",
-            m.rmse, m.rmse_ci95[0], m.rmse_ci95[1]
-        ))?;
-    }
-    if let Some(m) = &s.classification {
-        print_classification("", m, out)?;
-    }
-    if let Some((t, c)) = &s.at_model_threshold {
-        out.line(format_args!(
-            "at the model's threshold {t:.4}: TN {} FP {} FN {} TP {}",
-            c.tn, c.fp, c.fn_, c.tp
-        ))?;
-    }
-    Ok(())
-}
-
-fn classification_json(obj: &mut Value, m: &ClassificationMetrics) {
-    obj["aucpr"] = json!(m.aucpr);
-    obj["aucpr_ci95"] = json!(m.aucpr_ci95);
-    obj["baseline"] = json!(m.baseline);
-    obj["average_precision"] = json!(m.average_precision);
-    obj["auc"] = json!(m.auc);
-    obj["f1"] = json!(m.f1.score);
-    obj["f2"] = json!(m.f2.score);
-    obj["f1_threshold"] = json!(m.f1.threshold);
-    obj["f2_threshold"] = json!(m.f2.threshold);
-    obj["confusion_f1"] = json!(m.f1.confusion);
-    obj["confusion_f2"] = json!(m.f2.confusion);
-}
-
-fn print_classification(
-    prefix: &str,
-    m: &ClassificationMetrics,
-    out: &mut Out,
-) -> Result<(), CliError> {
-    out.line(format_args!(
-        "{prefix}AUC-PR {:.5}, CI95 [{:.5}, {:.5}], baseline {:.4}, average precision {:.5}, ROC AUC {:.5}",
-        m.aucpr, m.aucpr_ci95[0], m.aucpr_ci95[1], m.baseline, m.average_precision, m.auc
-    ))?;
-    for (name, t) in [("F1", &m.f1), ("F2", &m.f2)] {
-        let c = t.confusion;
-        out.line(format_args!(
-            "max {name} {:.4} at threshold {:.4}: TN {} FP {} FN {} TP {}",
-            t.score, t.threshold, c.tn, c.fp, c.fn_, c.tp
-        ))?;
-    }
-    Ok(())
-}
-
-fn print_report(r: &CvReport, as_json: bool, out: &mut Out) -> Result<(), CliError> {
-    if as_json {
-        let board: Vec<Value> = r
-            .leaderboard
-            .iter()
-            .map(|e| json!({"model": e.model, "metric": e.metric, "seconds": e.seconds}))
-            .collect();
-        let mut obj = json!({
-            "task": r.task,
-            "metric": r.metric,
-            "folds": r.folds,
-            "fold_assignment": r.fold_assignment,
-            "seed": r.seed,
-            "rows": r.rows,
-            "leader": r.leader,
-            "leaderboard": board,
-            "failed": r.failed,
-        });
-        if let Some(m) = &r.regression {
-            obj["rmse"] = json!(m.rmse);
-            obj["rmse_ci95"] = json!(m.rmse_ci95);
-        }
-        if let Some(m) = &r.classification {
-            classification_json(&mut obj, m);
-        }
-        out.json(&obj)?;
-        return Ok(());
-    }
-    out.line(format_args!(
-        "{} rows, {} folds ({:?}), seed {}; ranked by CV {}",
-        r.rows, r.folds, r.fold_assignment, r.seed, r.metric
-    ))?;
-    out.line(format_args!(
-        "{:<28} {:>10} {:>9}  settings",
-        "model", r.metric, "seconds"
-    ))?;
-    for e in &r.leaderboard {
-        let settings = match (&e.params, &e.weights) {
-            (Some(p), _) => serde_json::to_string(p)?,
-            (None, Some(w)) => w
-                .iter()
-                .filter(|(_, v)| *v > 0.0)
-                .map(|(m, v)| format!("{m}:{v:.3}"))
-                .collect::<Vec<_>>()
-                .join(" "),
-            (None, None) => String::new(),
-        };
-        out.line(format_args!(
-            "{:<28} {:>10.5} {:>9.2}  {settings}",
-            e.model, e.metric, e.seconds
-        ))?;
-    }
-    for (m, why) in &r.failed {
-        out.line(format_args!("failed: {m}: {why}"))?;
-    }
-    out.line(format_args!("leader: {}", r.leader))?;
-    if let Some(m) = &r.regression {
-        out.line(format_args!(
-            "CV RMSE {:.5}, CI95 [{:.5}, {:.5}]",
-            m.rmse, m.rmse_ci95[0], m.rmse_ci95[1]
-        ))?;
-    }
-    if let Some(m) = &r.classification {
-        print_classification("CV ", m, out)?;
-    }
-    Ok(())
+    let resamples = AutoMlParams::default().bootstrap_resamples;
+    let report = panhead_ml::score(&model, &data, resamples, seed)?;
+    let table = ScoreTable {
+        report: &report,
+        model: &model.leader,
+    };
+    out.report(as_json, &report.to_json(), &table)
 }
 
 fn predict(model: &Path, data: &Path, out: &Path) -> Result<(), CliError> {
@@ -328,20 +192,5 @@ fn predict(model: &Path, data: &Path, out: &Path) -> Result<(), CliError> {
     let model = TrainedModel::load(model)?;
     let x = Features::from_csv_columns(data, &model.features)?;
     let p = model.predict(&x)?;
-    let mut text = String::new();
-    match (model.task, model.threshold) {
-        (Task::Classification, Some(t)) => {
-            text.push_str("probability,label\n");
-            for v in &p {
-                text.push_str(&format!("{v},{}\n", u8::from(*v >= t)));
-            }
-        }
-        _ => {
-            text.push_str("prediction\n");
-            for v in &p {
-                text.push_str(&format!("{v}\n"));
-            }
-        }
-    }
-    crate::output::write_file(out, text.as_bytes())
+    crate::output::write_file(out, predictions_csv(&model, &p).as_bytes())
 }

@@ -41,6 +41,7 @@ pub mod lumped;
 pub mod model;
 pub mod section;
 pub mod strip;
+mod summary;
 
 pub use error::PantographError;
 pub use flexible::{FlexibleConfig, FlexiblePantograph, DEFAULT_ATTACHMENT_DAMPING};
@@ -51,3 +52,4 @@ pub use model::{
 /// nalgebra, whose matrix and vector types appear in this crate's signatures.
 pub use nalgebra;
 pub use strip::{StripConfig, StripModel};
+pub use summary::PantographSummary;

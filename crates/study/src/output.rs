@@ -27,6 +27,25 @@ impl Out {
         self.w.write_all(b"\n").map_err(StudyError::Stdout)
     }
 
+    /// Writes `value`'s text ([`fmt::Display`], a report's table) and a newline.
+    pub fn show(&mut self, value: &dyn fmt::Display) -> Result<(), StudyError> {
+        self.line(format_args!("{value}"))
+    }
+
+    /// Writes `data` as JSON when `json`, else `text`: a command's `--json` switch.
+    pub fn report<T: Serialize + ?Sized>(
+        &mut self,
+        json: bool,
+        data: &T,
+        text: &dyn fmt::Display,
+    ) -> Result<(), StudyError> {
+        if json {
+            self.json(data)
+        } else {
+            self.show(text)
+        }
+    }
+
     /// Writes `value` as pretty JSON and a newline.
     pub fn json<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), StudyError> {
         let text = serde_json::to_string_pretty(value)?;

@@ -16,6 +16,7 @@
 //! each record of (scenario, speed, seed, index) alone: one thread or many, one run or a
 //! killed and resumed one, one folder or shards merged, the files are identical.
 
+mod describe;
 mod folders;
 mod generation;
 mod record_files;
@@ -29,4 +30,7 @@ pub use record_files::records;
 pub use spec::{
     DatasetSpec, DetectionStats, Manifest, RunRecord, Schema, Shard, Table4Row, MAX_COUNT,
 };
-pub use throughput::{bench, SpeedBench};
+pub use throughput::{
+    bench, study_bench, study_lane_width, SpeedBench, StudyBench, STUDY_RUNS_PER_SPEED,
+    STUDY_SPEEDS,
+};

@@ -16,10 +16,12 @@
 
 mod checks;
 mod measure;
+mod table;
 mod validate;
 
 pub use checks::{StaggerReport, StaggerValidation, TraceMeasures, TrendCheck, TrendSeries};
 pub use measure::{correlation, measure, speed_sweep};
+pub use table::{known_disagreement, StaggerTable};
 pub use validate::validate_stagger;
 
 #[cfg(test)]

@@ -13,21 +13,24 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use panhead_datasets::diagnosis::{recording_sections, RecordingSection, SectionLayout};
-use panhead_datasets::table::{Column, Table};
 use panhead_datasets::{
     estimate_strip_mass, table3_names, table4_feature_names, DatasetError, Recording,
     RecordingColumns, StripMassEstimate,
 };
 use panhead_features::Extremum;
-use panhead_ml::{Features, Task, TrainedModel};
 use panhead_pantograph::FlexiblePantograph;
 use serde::Serialize;
 
-use crate::error::{read_text, StudyError};
+use crate::error::StudyError;
 use crate::output::{write_file, Out};
-use crate::reproduce::arms::{self, ArmOutcome};
-use crate::reproduce::profile::Profile;
-use crate::reproduce::{ClassifierOutcome, RegressionOutcome};
+use crate::reproduce::arms;
+
+mod models;
+mod text;
+
+use models::{features_for, input, load_speed, models_dir, predict_one, SpeedModels};
+pub use text::arms_path;
+use text::tables;
 
 /// Format tag of the JSON output.
 pub const FORMAT: &str = "panhead-infer/1";
@@ -147,144 +150,6 @@ pub struct Diagnosis {
     /// Why `strip_mass` is `null`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub strip_mass_error: Option<String>,
-}
-
-/// The models of one trained speed with what their CVs measured.
-struct SpeedModels {
-    st_amp: (TrainedModel, f64),
-    st_ct: (TrainedModel, f64),
-    sa: TrainedModel,
-    f1: f64,
-    f2: f64,
-    /// `M_y` with its interval's half-width (m), when the folder has it.
-    my: Option<(TrainedModel, f64)>,
-}
-
-fn input(path: &Path, message: impl Into<String>) -> StudyError {
-    StudyError::Input {
-        path: path.to_path_buf(),
-        line: 0,
-        message: message.into(),
-    }
-}
-
-fn read_json<T: serde::de::DeserializeOwned>(path: &Path, what: &str) -> Result<T, StudyError> {
-    let text = read_text(path)?;
-    serde_json::from_str(&text).map_err(|e| input(path, format!("not {what}: {e}")))
-}
-
-fn load_speed(models: &Path, speed: f64) -> Result<SpeedModels, StudyError> {
-    let key = format!("{speed}");
-    let model = |name: &str| -> Result<TrainedModel, StudyError> {
-        let path = models.join(format!("{name}_{key}.model.json"));
-        // The file's name says what it must predict; the model says what it does.
-        let (target, task) = match name {
-            "sa" => ("faulty", Task::Classification),
-            "my" => ("deviation_m", Task::Regression),
-            _ => (name, Task::Regression),
-        };
-        if !path.exists() {
-            return Err(input(
-                &path,
-                format!(
-                    "missing: the models at {key} km/h are not all there (rerun panhead reproduce)"
-                ),
-            ));
-        }
-        let m = TrainedModel::load(&path)?;
-        if m.target != target || m.task != task {
-            return Err(input(
-                &path,
-                format!(
-                    "holds a {:?} model of target {:?}, where {name} must be a {task:?} model of {target:?}",
-                    m.task, m.target
-                ),
-            ));
-        }
-        Ok(m)
-    };
-    let outcome = |name: &str| models.join(format!("{name}_{key}.outcome.json"));
-    let rmse = |name: &str| -> Result<f64, StudyError> {
-        let o: RegressionOutcome = read_json(&outcome(name), "a reproduce regression outcome")?;
-        o.cv.regression
-            .map(|m| m.rmse)
-            .ok_or_else(|| input(&outcome(name), "its CV holds no regression metrics"))
-    };
-    let sa: ClassifierOutcome = read_json(&outcome("sa"), "a reproduce classifier outcome")?;
-    // `M_y` came later: a folder without it still diagnoses, without the deviations.
-    let my = if models.join(format!("my_{key}.model.json")).exists() {
-        let o: ArmOutcome = read_json(&outcome("my"), "a reproduce M_y outcome")?;
-        Some((model("my")?, o.interval_half_width_m))
-    } else {
-        None
-    };
-    Ok(SpeedModels {
-        my,
-        st_amp: (model("st_amp")?, rmse("st_amp")?),
-        st_ct: (model("st_ct")?, rmse("st_ct")?),
-        sa: model("sa")?,
-        f1: sa.f1.0,
-        f2: sa.f2.0,
-    })
-}
-
-/// Rows of named values as the model's features, in its order.
-fn features_for(
-    model: &TrainedModel,
-    names: &[String],
-    rows: &[Vec<f64>],
-    path: &Path,
-) -> Result<Features, StudyError> {
-    let index: BTreeMap<&str, usize> = names
-        .iter()
-        .enumerate()
-        .map(|(i, n)| (n.as_str(), i))
-        .collect();
-    let cols = model
-        .features
-        .iter()
-        .map(|f| {
-            index.get(f.as_str()).copied().ok_or_else(|| {
-                input(
-                    path,
-                    format!(
-                        "model {} needs feature {f:?}, which recordings do not give (they give {})",
-                        model.target,
-                        names.join(", ")
-                    ),
-                )
-            })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let values = rows
-        .iter()
-        .flat_map(|r| cols.iter().map(move |&c| r[c]))
-        .collect();
-    Ok(Features::new(model.features.clone(), values)?)
-}
-
-fn predict_one(
-    model: &TrainedModel,
-    names: &[String],
-    row: &[f64],
-    path: &Path,
-) -> Result<f64, StudyError> {
-    let x = features_for(model, names, &[row.to_vec()], path)?;
-    Ok(model.predict(&x)?[0])
-}
-
-/// The models folder: `DIR/models` of a reproduce folder.
-fn models_dir(dir: &Path) -> Result<(Profile, PathBuf), StudyError> {
-    let profile_path = dir.join("profile.json");
-    if !profile_path.exists() {
-        return Err(input(
-            dir,
-            "no profile.json: --models must be a folder made by panhead reproduce",
-        ));
-    }
-    let profile = Profile::from_json(&read_text(&profile_path)?)
-        .map_err(|e| input(&profile_path, format!("not a reproduce profile: {e}")))?;
-    Ok((profile, dir.join("models")))
 }
 
 /// Diagnoses a recording with the models of a reproduce folder.
@@ -444,76 +309,6 @@ fn nearest(values: &[f64], x: f64) -> Option<f64> {
         .min_by(|a, b| (a - x).abs().total_cmp(&(b - x).abs()))
 }
 
-fn tables(d: &Diagnosis) -> (Table, Table) {
-    let s = &d.sections;
-    let col = |f: &dyn Fn(&SectionEstimate) -> f64| Column::F64(s.iter().map(f).collect());
-    let mut sections = Table::new();
-    sections
-        .push("from_m", col(&|e| e.from_m))
-        .push("to_m", col(&|e| e.to_m))
-        .push("mean_speed_kmh", col(&|e| e.mean_speed_kmh))
-        .push("model_speed_kmh", col(&|e| e.model_speed_kmh))
-        .push("st_amp_m", col(&|e| e.st_amp_m))
-        .push("st_amp_cv_rmse_m", col(&|e| e.st_amp_cv_rmse_m))
-        .push("st_ct_m", col(&|e| e.st_ct_m))
-        .push("st_ct_cv_rmse_m", col(&|e| e.st_ct_cv_rmse_m))
-        .push(
-            "arms",
-            Column::I64(s.iter().map(|e| e.arms as i64).collect()),
-        );
-    let a = &d.arms;
-    let acol = |f: &dyn Fn(&ArmEstimate) -> f64| Column::F64(a.iter().map(f).collect());
-    let mut arms = Table::new();
-    arms.push(
-        "section",
-        Column::I64(a.iter().map(|e| e.section as i64).collect()),
-    )
-    .push("x_m", acol(&|e| e.x_m))
-    .push(
-        "kind",
-        Column::Text(
-            a.iter()
-                .map(|e| match e.kind {
-                    Extremum::Peak => "peak".to_string(),
-                    Extremum::Notch => "notch".to_string(),
-                })
-                .collect(),
-        ),
-    )
-    .push("support_m", acol(&|e| e.support_m.unwrap_or(f64::NAN)))
-    .push("p_faulty", acol(&|e| e.p_faulty))
-    .push(
-        "faulty_f1",
-        Column::I64(a.iter().map(|e| e.faulty_f1 as i64).collect()),
-    )
-    .push(
-        "faulty_f2",
-        Column::I64(a.iter().map(|e| e.faulty_f2 as i64).collect()),
-    )
-    .push("nominal_y_m", acol(&|e| e.nominal_y_m))
-    .push("deviation_m", acol(&|e| e.deviation_m.unwrap_or(f64::NAN)))
-    .push("lateral_m", acol(&|e| e.lateral_m.unwrap_or(f64::NAN)))
-    .push(
-        "deviation_lo_m",
-        acol(&|e| e.deviation_interval_m.map_or(f64::NAN, |i| i[0])),
-    )
-    .push(
-        "deviation_hi_m",
-        acol(&|e| e.deviation_interval_m.map_or(f64::NAN, |i| i[1])),
-    );
-    (sections, arms)
-}
-
-/// Where the arms' CSV goes beside the sections' `path`.
-pub fn arms_path(path: &Path) -> PathBuf {
-    let stem = path.file_stem().unwrap_or_default().to_string_lossy();
-    let ext = path
-        .extension()
-        .map(|e| format!(".{}", e.to_string_lossy()))
-        .unwrap_or_default();
-    path.with_file_name(format!("{stem}.arms{ext}"))
-}
-
 /// Runs `panhead infer`.
 pub fn run(args: InferOptions, out: &mut Out) -> Result<bool, StudyError> {
     let mut columns = RecordingColumns::default();
@@ -558,68 +353,6 @@ pub fn run(args: InferOptions, out: &mut Out) -> Result<bool, StudyError> {
         out.json(&d)?;
         return Ok(true);
     }
-    out.line(format_args!(
-        "{}: {} samples at {:.0} Hz, {} sections",
-        d.recording.display(),
-        d.samples,
-        d.sampling_hz,
-        d.sections.len()
-    ))?;
-    for (i, s) in d.sections.iter().enumerate() {
-        out.line(format_args!(
-            "section {i}: {:.1}–{:.1} m at {:.1} km/h (models of {} km/h): St_amp {:.1} ± {:.1} mm, St_ct {:.1} ± {:.1} mm (±1.96 CV RMSE), {} steady arms",
-            s.from_m,
-            s.to_m,
-            s.mean_speed_kmh,
-            s.model_speed_kmh,
-            1e3 * s.st_amp_m,
-            1.96e3 * s.st_amp_cv_rmse_m,
-            1e3 * s.st_ct_m,
-            1.96e3 * s.st_ct_cv_rmse_m,
-            s.arms
-        ))?;
-    }
-    match (&d.strip_mass, &d.strip_mass_error) {
-        (Some(m), _) => out.line(format_args!(
-            "strip mass from the first bending mode: leading {:.2} kg ({:.1} Hz), trailing {:.2} kg ({:.1} Hz); {:.0} % of the model's {:.2} kg",
-            m.leading.mass_kg,
-            m.leading.peak_hz,
-            m.trailing.mass_kg,
-            m.trailing.peak_hz,
-            100.0 * m.factor,
-            m.nominal_kg
-        ))?,
-        (None, Some(e)) => out.line(format_args!("strip mass: not estimated ({e})"))?,
-        (None, None) => {}
-    }
-    for a in &d.arms {
-        let flag = match (a.faulty_f1, a.faulty_f2) {
-            (true, _) => "FAULTY (F1 and F2)",
-            (false, true) => "suspect (F2 only)",
-            _ => "ok",
-        };
-        let support = a
-            .support_m
-            .map_or(String::new(), |s| format!(", support at {s:.1} m"));
-        let lateral = match (a.lateral_m, a.deviation_m, a.deviation_interval_m) {
-            (Some(y), Some(d), Some([lo, hi])) => format!(
-                ", y {:.1} mm, deviation {:.1} mm [{:.1}, {:.1}]",
-                1e3 * y,
-                1e3 * d,
-                1e3 * lo,
-                1e3 * hi
-            ),
-            _ => String::new(),
-        };
-        out.line(format_args!(
-            "  arm at {:.1} m ({}{support}){lateral}: p_faulty {:.3} — {flag}",
-            a.x_m,
-            match a.kind {
-                Extremum::Peak => "peak",
-                Extremum::Notch => "notch",
-            },
-            a.p_faulty
-        ))?;
-    }
+    out.show(&d)?;
     Ok(true)
 }
