@@ -192,7 +192,7 @@ impl Simulation<'_> {
             .collect();
         let moving = f_prev
             .iter()
-            .fold(0..0, |r, &(d, _)| super::batch::cover(r, d..d + 1));
+            .fold(0..0, |r, &(d, _)| super::rows::cover(r, d..d + 1));
         let energy = p.record_energy;
         Ok(Lane {
             setups: start.pantographs,

@@ -22,15 +22,23 @@ use crate::params::IntegrationParameters;
 use crate::setup::{LineGeometry, PantographRun};
 use crate::statics::Statics;
 use crate::step::{DenseStep, StepCoefficients};
-use crate::structure::{Structure, StructureVariant, TensionOnly};
+use crate::structure::{Structure, TensionOnly};
 
 mod batch;
 mod energy;
 mod lane;
 mod pantograph;
+mod rows;
+mod spec;
+mod stepper;
 mod system;
+mod width;
 
 use batch::Batch;
+pub(crate) use spec::Indexed;
+pub use spec::{Run, RunSpec};
+pub use stepper::{StepOutcome, Stepper};
+pub use width::{l2_cache_bytes, lane_width_for_cache, LANES, LANE_BYTES_PER_ROW, LANE_WIDTHS};
 
 /// A structure prepared for interaction runs: `K_int` factored once, influence columns
 /// cached; any number of runs reuse both, from any number of threads (`Simulation` is
@@ -298,209 +306,4 @@ pub fn check_run_steps(duration: f64, dt: f64) -> Result<usize, SolverError> {
         });
     }
     Ok(steps.round() as usize)
-}
-
-/// How many runs [`Simulation::run_batch`] advances together.
-pub const LANES: usize = 8;
-
-/// The lane widths [`Simulation::run_stream`] offers.
-pub const LANE_WIDTHS: [usize; 5] = [1, 2, 4, 8, 16];
-
-/// The bytes of a lane's state per row of the structure: `q`, `ŝ`, `p̂` and the increment,
-/// one `f64` each.
-pub const LANE_BYTES_PER_ROW: usize = 32;
-
-/// The lane width for a structure of `dofs` rows on a core with `l2_bytes` of L2 cache:
-/// 8 when the lanes' state (`LANE_BYTES_PER_ROW · dofs · width`) of 8 stays within
-/// 2.5 times the cache, else 4, else 2. Measured on the paper's mesh (8,404 rows; the
-/// state of 8 lanes is 2.2 MB) on a core with 1 MB of L2, 32 runs at 300 km/h on two
-/// threads (`docs/datasets.md`): 4 lanes 161 G cycles, 8 lanes 130 G, 16 lanes 144 G.
-/// Wider than 8 is never chosen: sixteen lanes spill the 16 AVX2 registers that the
-/// triangular passes keep their latest rows in, whatever the cache.
-pub fn lane_width_for_cache(dofs: usize, l2_bytes: usize) -> usize {
-    [8, 4]
-        .into_iter()
-        .find(|w| (LANE_BYTES_PER_ROW * dofs * w) as f64 <= 2.5 * l2_bytes as f64)
-        .unwrap_or(2)
-}
-
-/// This machine's L2 cache per core (bytes), from Linux's
-/// `/sys/devices/system/cpu/cpu0/cache`; `None` where that cannot be read.
-pub fn l2_cache_bytes() -> Option<usize> {
-    let dir = std::path::Path::new("/sys/devices/system/cpu/cpu0/cache");
-    std::fs::read_dir(dir).ok()?.flatten().find_map(|e| {
-        let read = |f: &str| std::fs::read_to_string(e.path().join(f)).ok();
-        (read("level")?.trim() == "2").then_some(())?;
-        let size = read("size")?;
-        let size = size.trim();
-        let (digits, unit) = size.split_at(size.find(|c: char| !c.is_ascii_digit())?);
-        let k: usize = digits.parse().ok()?;
-        match unit {
-            "K" => Some(k << 10),
-            "M" => Some(k << 20),
-            _ => None,
-        }
-    })
-}
-
-/// One run of a batch: its pantographs, the line geometry they see and its duration (s).
-pub struct RunSpec<'a> {
-    /// The pantographs.
-    pub pantographs: Vec<PantographRun<'a>>,
-    /// Lateral position and wear of the contact wire.
-    pub geometry: LineGeometry<'a>,
-    /// Duration (s).
-    pub duration: f64,
-}
-
-/// A run as [`Simulation::run_stream`] takes it: [`RunSpec`]'s parts, read through
-/// methods so that a job may own what its run sees (its draw of the line geometry, say),
-/// and optionally its own [`StructureVariant`].
-pub trait Run: Sync {
-    /// The pantographs.
-    fn pantographs(&self) -> &[PantographRun<'_>];
-    /// The contact wire's lateral position at `x` (m).
-    fn lateral(&self, x: f64) -> f64;
-    /// The contact wire's wear depth at `x` (m, ≥ 0).
-    fn wear(&self, x: f64) -> f64;
-    /// Duration (s).
-    fn duration(&self) -> f64;
-    /// How this run's structure differs from the simulation's; none by default.
-    fn variant(&self) -> Option<&StructureVariant> {
-        None
-    }
-}
-
-impl Run for RunSpec<'_> {
-    fn pantographs(&self) -> &[PantographRun<'_>] {
-        &self.pantographs
-    }
-    fn lateral(&self, x: f64) -> f64 {
-        (self.geometry.lateral)(x)
-    }
-    fn wear(&self, x: f64) -> f64 {
-        (self.geometry.wear)(x)
-    }
-    fn duration(&self) -> f64 {
-        self.duration
-    }
-}
-
-impl<R: Run + ?Sized> Run for &R {
-    fn pantographs(&self) -> &[PantographRun<'_>] {
-        (**self).pantographs()
-    }
-    fn lateral(&self, x: f64) -> f64 {
-        (**self).lateral(x)
-    }
-    fn wear(&self, x: f64) -> f64 {
-        (**self).wear(x)
-    }
-    fn duration(&self) -> f64 {
-        (**self).duration()
-    }
-    fn variant(&self) -> Option<&StructureVariant> {
-        (**self).variant()
-    }
-}
-
-/// A spec and its place in the caller's list.
-struct Indexed<'s, 'a>(usize, &'s RunSpec<'a>);
-
-impl Run for Indexed<'_, '_> {
-    fn pantographs(&self) -> &[PantographRun<'_>] {
-        &self.1.pantographs
-    }
-    fn lateral(&self, x: f64) -> f64 {
-        self.1.lateral(x)
-    }
-    fn wear(&self, x: f64) -> f64 {
-        self.1.wear(x)
-    }
-    fn duration(&self) -> f64 {
-        self.1.duration
-    }
-}
-
-/// A run advanced step by step, from [`Simulation::start`]: for streaming samples
-/// (hardware in the loop, long lines) instead of waiting for the whole trace.
-///
-/// ```
-/// use panhead_interaction_solver::{
-///     IntegrationParameters, LineGeometry, PantographRun, RunSpec, Simulation, StepOutcome,
-/// };
-/// use panhead_ocl_model::{Catenary, CatenaryConfig};
-/// use panhead_pantograph::{LumpedConfig, LumpedPantograph};
-///
-/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
-/// let mut config = CatenaryConfig::default();
-/// config.geometry.spans = 2;
-/// let cat = Catenary::new(&config)?;
-/// let panto = LumpedPantograph::new(&LumpedConfig::default())?;
-/// let sim = Simulation::new(&cat, IntegrationParameters::default())?;
-/// let spec = RunSpec {
-///     pantographs: vec![PantographRun::constant(&panto, 10.0, 150.0)],
-///     geometry: LineGeometry::straight(),
-///     duration: 0.1,
-/// };
-/// let mut run = sim.start(&spec)?;
-/// while run.step()? == StepOutcome::Stepped {
-///     let f = run.contact_forces()[0];
-///     assert!(f >= 0.0);
-/// }
-/// assert_eq!(run.step()?, StepOutcome::Finished);
-/// assert_eq!(run.finish().contacts[0].force.len(), 400);
-/// # Ok(())
-/// # }
-/// ```
-pub struct Stepper<'r> {
-    batch: Batch<'r, &'r RunSpec<'r>, 1>,
-}
-
-/// What a call of [`Stepper::step`] did, and why it stopped there.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum StepOutcome {
-    /// One time step was taken; the run goes on.
-    Stepped,
-    /// The run had reached its duration: nothing was done (and nothing will be).
-    Finished,
-}
-
-impl Stepper<'_> {
-    /// Advances one time step, or reports [`StepOutcome::Finished`], doing nothing, once
-    /// the run's duration is reached. A step that fails (the contact iteration did not
-    /// settle, a non-finite state) is an error.
-    pub fn step(&mut self) -> Result<StepOutcome, SolverError> {
-        if self.batch.lane(0).is_done() {
-            return Ok(StepOutcome::Finished);
-        }
-        self.batch.step()?;
-        Ok(StepOutcome::Stepped)
-    }
-
-    /// Time reached (s).
-    pub fn time(&self) -> f64 {
-        self.batch.lane(0).step as f64 * self.batch.dt()
-    }
-
-    /// Steps of the whole run.
-    pub fn steps(&self) -> usize {
-        self.batch.lane(0).steps
-    }
-
-    /// Each contact's force at the latest step (N), in the run's contact order.
-    pub fn contact_forces(&self) -> &[f64] {
-        &self.batch.lane(0).system.contact
-    }
-
-    /// The traces recorded so far.
-    pub fn output(&self) -> &RunOutput {
-        &self.batch.lane(0).out
-    }
-
-    /// Ends the run (wherever it stands) and returns its traces.
-    pub fn finish(mut self) -> RunOutput {
-        self.batch.take(0).expect("one lane").1
-    }
 }
