@@ -4,11 +4,10 @@
 //! (20 models, 10 folds, the default fold assignment), for five search seeds, against
 //! H2O AutoML's leaders on the same files (h2o_quick.json and h2o_quick_sc2.json, made by
 //! the scripts beside them). panhead must be at least as good on every table and seed
-//! (RMSE ≤ 1.02× H2O's, AUC-PR ≥ H2O's − 0.01), and its leader's metric must move by at
-//! most 10 % over the seeds. The classifier's half is not met yet and is ignored; run it
-//! with `cargo test -p panhead-ml --release --test h2o_quick -- --ignored --nocapture`.
+//! (RMSE ≤ 1.02× H2O's), and its leader's metric must move by at most 10 % over the seeds.
+//! The classifiers are compared on held-out runs instead (see that test for why).
 
-use panhead_ml::{cross_validate, AutoMlParams, Dataset, Task};
+use panhead_ml::{cross_validate, score, train, AutoMlParams, Dataset, Task};
 use std::path::{Path, PathBuf};
 
 const SEEDS: [u64; 5] = [2022, 1, 2, 3, 4];
@@ -73,19 +72,50 @@ fn stagger_models_at_least_as_good_as_h2o_over_five_seeds() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-/// Not yet met (docs/ml.md, issue #33): at 300 km/h every seed is 0.015–0.035 below H2O's
-/// stacked ensemble, at 200 km/h three seeds of five. Run it with `--ignored`.
+/// The classifier on runs neither search saw. H2O's cross-validated AUC-PR cannot be the
+/// reference: its early-stopped GBMs stop each fold's model on that fold's own holdout, which
+/// lifts their CV figure by about 0.03 at 300 km/h (h2o_quick_sc2_holdout.py), while every
+/// fold here is honest. So both are trained on the quick profile's Sc2 Table 4 and scored on
+/// 50 other Sc2 runs (seed 7001): panhead's leader, for each of the five search seeds, must
+/// reach the mean of H2O's three seeds less 0.01, and move by at most 10 % over the seeds.
 #[test]
-#[ignore = "issue #33: the Sc2 classifier is still below H2O at 200 and 300 km/h"]
-fn arm_classifier_at_least_as_good_as_h2o_over_five_seeds() {
+fn arm_classifier_at_least_as_good_as_h2o_on_held_out_runs() {
+    let text = std::fs::read_to_string(quick().join("h2o_quick_sc2_holdout.json")).unwrap();
+    let h2o: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let ignore = ["run".to_string(), "x_m".to_string()];
     let mut failures = Vec::new();
     for speed in [100, 200, 300] {
         let table = format!("sc2_{speed}_table4.csv");
-        let theirs = h2o("h2o_quick_sc2.json", &table, "faulty", "aucpr");
-        let v = ours(&table, "faulty", Task::Classification, &["run", "x_m"]);
-        eprintln!("{table}: H2O {theirs:.4}, panhead {v:.4?}");
-        if v.iter().any(|&a| a < theirs - 0.01) || spread(&v) > 0.10 {
-            failures.push(format!("{table}: {v:?} against {theirs}"));
+        let runs: Vec<f64> = h2o["results"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|r| r["table"] == table.as_str())
+            .map(|r| r["holdout_aucpr"].as_f64().unwrap())
+            .collect();
+        assert!(!runs.is_empty(), "no H2O result for {table}");
+        let theirs = runs.iter().sum::<f64>() / runs.len() as f64;
+        let load = |file: &str| {
+            Dataset::from_csv_ignoring(&quick().join(file), "faulty", Task::Classification, &ignore)
+                .unwrap()
+        };
+        let (data, held_out) = (
+            load(&table),
+            load(&format!("sc2_{speed}_holdout_table4.csv")),
+        );
+        let ours: Vec<f64> = SEEDS
+            .iter()
+            .map(|&seed| {
+                let mut p = AutoMlParams::default();
+                (p.folds, p.max_models, p.seed) = (10, 20, seed);
+                let (_, model) = train(&data, &p, &|_| {}).unwrap();
+                let s = score(&model, &held_out, 200, seed).unwrap();
+                s.classification.unwrap().aucpr
+            })
+            .collect();
+        eprintln!("{table} held out: H2O {runs:.4?} (mean {theirs:.4}), panhead {ours:.4?}");
+        if ours.iter().any(|&a| a < theirs - 0.01) || spread(&ours) > 0.10 {
+            failures.push(format!("{table}: {ours:?} against {theirs}"));
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");
