@@ -91,7 +91,7 @@ const ASYMMETRY_STREAM: u64 = 20;
 
 impl Scenario {
     /// Draws simulation `index` of a dataset at nominal speed `speed_kmh` on a line with
-    /// `counts` ([`StudySetup::counts`] of [`Scenario::setup`]).
+    /// `counts` ([`StudySetup::counts`](crate::StudySetup::counts) of [`Scenario::setup`]).
     pub fn draw(
         &self,
         dataset_seed: u64,
