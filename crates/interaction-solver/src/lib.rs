@@ -90,6 +90,6 @@ pub use params::IntegrationParameters;
 pub use setup::{LineGeometry, PantographRun};
 pub use solver::{
     check_run_steps, l2_cache_bytes, lane_width_for_cache, Run, RunSpec, Simulation, StepOutcome,
-    Stepper, LANES, LANE_WIDTHS, MAX_RUN_STEPS,
+    Stepper, LANES, LANE_CACHE_FACTOR, LANE_WIDTHS, MAX_RUN_STEPS,
 };
 pub use structure::{Structure, StructurePoint, StructureVariant, TensionOnly, MAX_POINT_DOFS};

@@ -38,7 +38,9 @@ use batch::Batch;
 pub(crate) use spec::Indexed;
 pub use spec::{Run, RunSpec};
 pub use stepper::{StepOutcome, Stepper};
-pub use width::{l2_cache_bytes, lane_width_for_cache, LANES, LANE_BYTES_PER_ROW, LANE_WIDTHS};
+pub use width::{
+    l2_cache_bytes, lane_width_for_cache, LANES, LANE_BYTES_PER_ROW, LANE_CACHE_FACTOR, LANE_WIDTHS,
+};
 
 /// A structure prepared for interaction runs: `K_int` factored once, influence columns
 /// cached; any number of runs reuse both, from any number of threads (`Simulation` is

@@ -13,15 +13,18 @@ pub const LANE_BYTES_PER_ROW: usize = 32;
 
 /// The lane width for a structure of `dofs` rows on a core with `l2_bytes` of L2 cache:
 /// 8 when the lanes' state (`LANE_BYTES_PER_ROW · dofs · width`) of 8 stays within
-/// 2.5 times the cache, else 4, else 2. Measured on the paper's mesh (8,404 rows; the
-/// state of 8 lanes is 2.2 MB) on a core with 1 MB of L2, 32 runs at 300 km/h on two
-/// threads (`docs/datasets.md`): 4 lanes 161 G cycles, 8 lanes 130 G, 16 lanes 144 G.
+/// [`LANE_CACHE_FACTOR`] times the cache, else 4, else 2. Measured on the paper's mesh
+/// (8,404 rows; the state of 8 lanes is 2.2 MB, `docs/datasets.md`): on a core with 1 MB
+/// of L2, 32 runs at 300 km/h on two threads, 4 lanes 161 G cycles, 8 lanes 130 G,
+/// 16 lanes 144 G; on a core with 512 KB, `panhead dataset bench --runs 16`, 8 lanes
+/// project the paper's datasets to 73 and 79 minutes against 90 and 95 for 4 lanes (two
+/// interleaved pairs): the passes stream the state through the shared L3 either way.
 /// Wider than 8 is never chosen: sixteen lanes spill the 16 AVX2 registers that the
 /// triangular passes keep their latest rows in, whatever the cache.
 pub fn lane_width_for_cache(dofs: usize, l2_bytes: usize) -> usize {
     [8, 4]
         .into_iter()
-        .find(|w| (LANE_BYTES_PER_ROW * dofs * w) as f64 <= 2.5 * l2_bytes as f64)
+        .find(|w| (LANE_BYTES_PER_ROW * dofs * w) as f64 <= LANE_CACHE_FACTOR * l2_bytes as f64)
         .unwrap_or(2)
 }
 
@@ -42,4 +45,23 @@ pub fn l2_cache_bytes() -> Option<usize> {
             _ => None,
         }
     })
+}
+
+/// How many times the L2 the state of the chosen lanes may span (see
+/// [`lane_width_for_cache`]): 8 lanes of the paper's mesh are chosen down to an L2 of
+/// about 430 KB.
+pub const LANE_CACHE_FACTOR: f64 = 5.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_paper_mesh_takes_eight_lanes_on_both_kinds_of_core() {
+        let dofs = 8_404;
+        assert_eq!(lane_width_for_cache(dofs, 1 << 20), 8);
+        assert_eq!(lane_width_for_cache(dofs, 512 << 10), 8);
+        assert_eq!(lane_width_for_cache(dofs, 256 << 10), 4);
+        assert_eq!(lane_width_for_cache(dofs, 64 << 10), 2);
+    }
 }
