@@ -98,12 +98,7 @@ fn a_closed_stdout_is_not_a_crash() {
         ],
     ];
     for args in runs {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_panhead"))
-            .args(&args)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
+        let mut child = spawn_piped(&args);
         drop(child.stdout.take());
         let mut err = String::new();
         child
@@ -148,12 +143,7 @@ fn a_closed_stderr_is_not_a_crash() {
         ),
     ];
     for (args, code) in runs {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_panhead"))
-            .args(&args)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
+        let mut child = spawn_piped(&args);
         drop(child.stdout.take());
         drop(child.stderr.take());
         let status = child.wait().unwrap();
@@ -220,4 +210,14 @@ fn an_old_model_file_is_refused() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("retrain") && err.contains("old.json"), "{err}");
     assert!(!out.exists());
+}
+
+/// `panhead ARGS` started with its stdout and stderr piped to this test.
+fn spawn_piped(args: &[String]) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_panhead"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
 }

@@ -5,7 +5,7 @@ use std::fmt;
 
 use serde_json::{json, Value};
 
-use crate::automl::{ClassificationMetrics, CvReport};
+use crate::automl::{ClassificationMetrics, CvReport, RegressionMetrics};
 use crate::data::Task;
 use crate::predictor::TrainedModel;
 use crate::score::ScoreReport;
@@ -77,11 +77,8 @@ impl fmt::Display for CvReport {
         }
         write!(f, "leader: {}", self.leader)?;
         if let Some(m) = &self.regression {
-            write!(
-                f,
-                "\nCV RMSE {:.5}, CI95 [{:.5}, {:.5}]",
-                m.rmse, m.rmse_ci95[0], m.rmse_ci95[1]
-            )?;
+            f.write_str("\n")?;
+            write_regression(f, "CV ", m)?;
         }
         if let Some(m) = &self.classification {
             f.write_str("\n")?;
@@ -130,11 +127,8 @@ impl fmt::Display for ScoreTable<'_> {
             s.rows, self.model, s.target
         )?;
         if let Some(m) = &s.regression {
-            write!(
-                f,
-                "\nRMSE {:.5}, CI95 [{:.5}, {:.5}]",
-                m.rmse, m.rmse_ci95[0], m.rmse_ci95[1]
-            )?;
+            f.write_str("\n")?;
+            write_regression(f, "", m)?;
         }
         if let Some(m) = &s.classification {
             f.write_str("\n")?;
@@ -167,6 +161,18 @@ fn classification_json(obj: &mut Value, m: &ClassificationMetrics) {
 
 /// AUC-PR with its CI95, the baseline and ROC AUC, then the F1- and F2-optimal
 /// thresholds with their confusion matrices; no newline after the last line.
+fn write_regression(
+    f: &mut fmt::Formatter<'_>,
+    prefix: &str,
+    m: &RegressionMetrics,
+) -> fmt::Result {
+    write!(
+        f,
+        "{prefix}RMSE {:.5}, CI95 [{:.5}, {:.5}]",
+        m.rmse, m.rmse_ci95[0], m.rmse_ci95[1]
+    )
+}
+
 fn write_classification(
     f: &mut fmt::Formatter<'_>,
     prefix: &str,
