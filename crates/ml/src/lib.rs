@@ -7,7 +7,8 @@
 //! ## What a search does
 //! 1. One fold assignment ([`FoldAssignment`]: modulo as H2O does, random, or stratified)
 //!    is shared by every model.
-//! 2. Candidates ([`search`]): presets of five families — a regularised linear model (GLM),
+//! 2. Candidates ([`search`]): presets of six families — a regularised linear model (GLM),
+//!    the same on a fixed additive basis of each feature (GAM),
 //!    random forest (DRF), extremely randomised trees (XRT), gradient boosting (GBM) and
 //!    k nearest neighbours (KNN) — then a seeded random search over a documented grid.
 //! 3. Every candidate is cross-validated, in parallel over models and folds; its

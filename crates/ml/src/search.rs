@@ -25,6 +25,9 @@
 //! on 8 features 28 800), and on tables of the paper's size longer, deeper boosting gains
 //! nothing.
 //!
+//! The GAM ([`ModelSpec::GamPath`], the path GLM on each feature's `z`, `tanh z` and
+//! clipped `z²`) is a regression preset only; it is not drawn.
+//!
 //! Random draws pick GBM with probability 1/2 and each of DRF, XRT, GLM and KNN with 1/8,
 //! since boosting gains most from tuning (as in H2O AutoML, which spends most of its budget
 //! on boosting grids).
@@ -63,7 +66,7 @@ pub fn presets(task: Task) -> Vec<ModelSpec> {
         Task::Regression => (1.0 / 3.0, 1),
         Task::Classification => (0.4, 2),
     };
-    vec![
+    let mut list = vec![
         gbm(300, 0.05, 3, 0.8, 0.8),
         ModelSpec::RandomForest(trees(ff, leaf)),
         // A nearly unpenalised fit: where the relation is linear and clean (Table 3 at
@@ -91,7 +94,9 @@ pub fn presets(task: Task) -> Vec<ModelSpec> {
             min_samples_leaf: 5,
             max_depth: 32,
         }),
-    ]
+    ];
+    list.insert(6, ModelSpec::GamPath { l1_ratio: 0.5 });
+    list
 }
 
 /// `count` random draws from the grid, seeded, skipping any spec already in `taken`.

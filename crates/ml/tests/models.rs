@@ -18,6 +18,7 @@ fn families(task: Task) -> Vec<ModelSpec> {
             alpha: 1e-3,
             l1_ratio: if task == Task::Regression { 0.5 } else { 0.0 },
         },
+        ModelSpec::GamPath { l1_ratio: 0.5 },
         ModelSpec::RandomForest(trees),
         ModelSpec::ExtraTrees(trees),
         ModelSpec::Gbm(GbmParams {
@@ -217,6 +218,50 @@ fn a_model_file_whose_parts_disagree_is_refused() {
         let e = TrainedModel::load(&path).unwrap_err().to_string();
         assert!(e.contains(needle) && e.contains("m.json"), "{e}");
     }
+}
+
+/// A saved additive model whose basis does not fit its features (three basis columns per
+/// feature) is refused on load.
+#[test]
+fn an_additive_model_with_the_wrong_basis_is_refused() {
+    use panhead_ml::models::{AdditiveFit, LinearFit, Standardizer};
+    use panhead_ml::{Predictor, TrainedModel};
+    let scaling = |k: usize| Standardizer {
+        mean: vec![0.0; k],
+        scale: vec![1.0; k],
+    };
+    let model = |basis: usize| TrainedModel {
+        format: panhead_ml::predictor::FORMAT.into(),
+        task: Task::Regression,
+        target: "y".into(),
+        features: vec!["a".into(), "b".into()],
+        leader: "GAM_1".into(),
+        threshold: None,
+        predictor: Predictor::Single(Fitted::Additive(AdditiveFit {
+            scaling: scaling(2),
+            linear: LinearFit {
+                scaling: scaling(basis),
+                weights: vec![0.1; basis],
+                intercept: 0.0,
+                logistic: false,
+            },
+        })),
+    };
+    let dir = std::env::temp_dir().join(format!("panhead-ml-gam-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("gam.json");
+    model(6).save(&path).unwrap();
+    let loaded = TrainedModel::load(&path).unwrap();
+    // z = 0 for both features: tanh 0 = 0, 0² = 0, so only the intercept is left.
+    let x = panhead_ml::Features::new(vec!["a".into(), "b".into()], vec![0.0, 0.0]).unwrap();
+    assert_eq!(loaded.predict(&x).unwrap(), vec![0.0]);
+    model(4).save(&path).unwrap();
+    let e = TrainedModel::load(&path).unwrap_err().to_string();
+    assert!(
+        e.contains("basis parameters") && e.contains("gam.json"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// A saved tree whose split names a feature the file does not have, or whose child points

@@ -5,6 +5,7 @@
 //! probability (forests, extra trees, k-NN) are regressors on the 0/1 target, whose mean
 //! over a leaf or a neighbourhood is a class-1 frequency.
 
+mod additive;
 mod gbm;
 pub(crate) mod glmnet;
 mod linear;
@@ -12,6 +13,7 @@ mod neighbours;
 mod tree;
 mod trees;
 
+pub use additive::{AdditiveFit, SQUARE_CLIP};
 pub use gbm::GbmFit;
 pub use linear::{LinearFit, INNER_FOLDS, PATH_LENGTH};
 pub use neighbours::KnnFit;
@@ -39,6 +41,14 @@ pub enum ModelSpec {
     /// elastic net for regression, penalised logistic regression for classification.
     GlmPath {
         /// L1 share of the elastic-net penalty, 0–1 (0 is a ridge, 1 the lasso).
+        l1_ratio: f64,
+    },
+    /// An additive model on a fixed basis of each standardised feature `z`: `z`, `tanh z`
+    /// and `min(|z|, 3)²`, fitted as [`ModelSpec::GlmPath`] on the expanded columns
+    /// ([`AdditiveFit`]). It bends each feature's effect (a saturating and a symmetric
+    /// term) where a straight line cannot, and stays bounded off the training range.
+    GamPath {
+        /// L1 share of the elastic-net penalty, 0–1.
         l1_ratio: f64,
     },
     /// Random forest of CART trees on bootstrap samples (smartcore).
@@ -95,6 +105,7 @@ impl ModelSpec {
     pub fn family(&self) -> &'static str {
         match self {
             ModelSpec::Glm { .. } | ModelSpec::GlmPath { .. } => "GLM",
+            ModelSpec::GamPath { .. } => "GAM",
             ModelSpec::RandomForest(_) => "DRF",
             ModelSpec::ExtraTrees(_) => "XRT",
             ModelSpec::Gbm(_) => "GBM",
@@ -116,6 +127,7 @@ impl ModelSpec {
                 range("glm.l1_ratio", l1_ratio, 0.0, max_l1)
             }
             ModelSpec::GlmPath { l1_ratio } => range("glm.l1_ratio", l1_ratio, 0.0, 1.0),
+            ModelSpec::GamPath { l1_ratio } => range("gam.l1_ratio", l1_ratio, 0.0, 1.0),
             ModelSpec::RandomForest(p) | ModelSpec::ExtraTrees(p) => {
                 range("trees", p.trees as f64, 1.0, 5000.0)?;
                 range("feature_fraction", p.feature_fraction, 1e-9, 1.0)?;
@@ -149,6 +161,9 @@ impl ModelSpec {
             ModelSpec::GlmPath { l1_ratio } => {
                 Fitted::Linear(LinearFit::fit_path(task, x, cols, y, *l1_ratio).map_err(fail)?)
             }
+            ModelSpec::GamPath { l1_ratio } => {
+                Fitted::Additive(AdditiveFit::fit_path(task, x, cols, y, *l1_ratio).map_err(fail)?)
+            }
             ModelSpec::RandomForest(p) => {
                 Fitted::Trees(TreesFit::fit(task, false, x, cols, y, p, seed).map_err(fail)?)
             }
@@ -172,6 +187,8 @@ impl ModelSpec {
 pub enum Fitted {
     /// Linear or logistic.
     Linear(LinearFit),
+    /// Linear or logistic on an expanded basis of each feature.
+    Additive(AdditiveFit),
     /// Random forest or extra trees.
     Trees(TreesFit),
     /// Gradient boosting.
@@ -207,6 +224,20 @@ impl Fitted {
                 "linear",
                 &[m.weights.len(), m.scaling.mean.len(), m.scaling.scale.len()],
             ),
+            Fitted::Additive(m) => {
+                lengths("additive", &[m.scaling.mean.len(), m.scaling.scale.len()])?;
+                let basis = additive::BASIS * features;
+                let inner = &m.linear;
+                match [inner.weights.len(), inner.scaling.mean.len(), inner.scaling.scale.len()]
+                    .into_iter()
+                    .find(|&k| k != basis)
+                {
+                    Some(k) => Err(format!(
+                        "an additive model has {k} basis parameters but {features} features need {basis}"
+                    )),
+                    None => Ok(()),
+                }
+            }
             Fitted::Knn(m) => {
                 lengths("k-NN", &[m.scaling.mean.len(), m.scaling.scale.len()])?;
                 m.check_rows(features)
@@ -221,6 +252,7 @@ impl Fitted {
     pub fn predict(&self, x: &[f64], cols: usize) -> Result<Vec<f64>> {
         let out = match self {
             Fitted::Linear(m) => Ok(m.predict(x, cols)),
+            Fitted::Additive(m) => Ok(m.predict(x, cols)),
             Fitted::Trees(m) => m.predict(x, cols),
             Fitted::Gbm(m) => Ok(m.predict(x, cols)),
             Fitted::Knn(m) => m.predict(x, cols),
