@@ -260,15 +260,21 @@ fn arms(
                 Ok(model.predict(&features_for(model, &my_names, &my_rows, path)?)?)
             })
             .transpose()?;
-    // `M_SA` reads `M_y`'s deviation as its last column, when it was trained so.
+    // `M_SA` reads `M_y`'s columns, when it was trained so (a model saved before the
+    // absolute column existed names the signed one alone; each picks its own by name).
     let p = match &deviation {
         Some(d) => {
             let mut with_names = names.to_vec();
-            with_names.push(arms::DEVIATION_FEATURE.into());
+            with_names.extend(arms::DEVIATION_FEATURES.map(String::from));
             let with_rows: Vec<Vec<f64>> = rows
                 .iter()
                 .zip(d)
-                .map(|(r, d)| r.iter().copied().chain([*d]).collect())
+                .map(|(r, d)| {
+                    r.iter()
+                        .copied()
+                        .chain(arms::deviation_columns(*d))
+                        .collect()
+                })
                 .collect();
             m.sa.predict(&features_for(&m.sa, &with_names, &with_rows, path)?)?
         }

@@ -51,6 +51,20 @@ pub struct ArmOutcome {
 /// saved model's on Scenario 3 and on recordings.
 pub const DEVIATION_FEATURE: &str = "my_deviation_m";
 
+/// The column of `M_y`'s deviation's size (m): an arm is faulty when its |deviation|
+/// passes a threshold, which a tree can read from one split on this column but only from
+/// two on the signed one (on the quick profile it lifts `M_SA`'s Sc2 CV, docs/ml.md).
+pub const ABS_DEVIATION_FEATURE: &str = "my_abs_deviation_m";
+
+/// The columns `M_SA` reads from `M_y` ([`DEVIATION_FEATURE`], [`ABS_DEVIATION_FEATURE`]),
+/// in that order, and their values for a deviation `d` (m).
+pub const DEVIATION_FEATURES: [&str; 2] = [DEVIATION_FEATURE, ABS_DEVIATION_FEATURE];
+
+/// [`DEVIATION_FEATURES`]' values for `M_y`'s deviation `d` (m).
+pub fn deviation_columns(d: f64) -> [f64; 2] {
+    [d, d.abs()]
+}
+
 /// `M_y`'s feature names: Table 4's columns, the run's speed, and each neighbour's
 /// deviation columns with a flag for whether it was detected.
 pub fn feature_names() -> Vec<String> {

@@ -151,7 +151,7 @@ pub(super) fn models(
             ));
             let mut data = table(&sc2, "table4.csv", "faulty", Task::Classification, ignore)?;
             if let Some((train, _)) = my {
-                data.x = with_column(&data.x, arms::DEVIATION_FEATURE, train, &sc2)?;
+                data.x = with_deviation(&data.x, train, &sc2)?;
             }
             let (cv, model) =
                 panhead_ml::train(&data, &params(profile.models.classification), &|_| {})?;
@@ -178,28 +178,26 @@ pub(super) fn models(
     })
 }
 
-/// `x` with the column `name` appended: one value per row of dataset folder `dir`'s
-/// Table 4 (the same runs in the same order), or an error naming the folder.
-fn with_column(
-    x: &Features,
-    name: &str,
-    values: &[f64],
-    dir: &Path,
-) -> Result<Features, StudyError> {
+/// `x` with `M_y`'s columns ([`arms::DEVIATION_FEATURES`]) appended from its deviations
+/// `values`: one per row of dataset folder `dir`'s Table 4 (the same runs in the same
+/// order), or an error naming the folder.
+fn with_deviation(x: &Features, values: &[f64], dir: &Path) -> Result<Features, StudyError> {
     if values.len() != x.rows() {
         return Err(StudyError::Usage(format!(
-            "{}: {} Table 4 rows but {} of `M_y` ({name}); delete the folder's models to retrain",
+            "{}: {} Table 4 rows but {} of `M_y` ({}); delete the folder's models to retrain",
             dir.display(),
             x.rows(),
-            values.len()
+            values.len(),
+            arms::DEVIATION_FEATURE
         )));
     }
     let mut names = x.names.clone();
-    names.push(name.into());
-    let mut v = Vec::with_capacity(x.values.len() + values.len());
-    for (i, extra) in values.iter().enumerate() {
+    names.extend(arms::DEVIATION_FEATURES.map(String::from));
+    let width = arms::DEVIATION_FEATURES.len();
+    let mut v = Vec::with_capacity(x.values.len() + width * values.len());
+    for (i, &d) in values.iter().enumerate() {
         v.extend_from_slice(x.row(i));
-        v.push(*extra);
+        v.extend(arms::deviation_columns(d));
     }
     Ok(Features::new(names, v)?)
 }
@@ -220,7 +218,7 @@ fn classifier(
     let table_features: Vec<String> = model
         .features
         .iter()
-        .filter(|f| f.as_str() != arms::DEVIATION_FEATURE)
+        .filter(|f| !arms::DEVIATION_FEATURES.contains(&f.as_str()))
         .cloned()
         .collect();
     let (mut x, labels) = panhead_ml::Features::from_csv_labelled(
@@ -231,7 +229,7 @@ fn classifier(
     )?;
     // Appended last, as in training: the model's own column order.
     if let Some(my) = my {
-        x = with_column(&x, arms::DEVIATION_FEATURE, my, sc3)?;
+        x = with_deviation(&x, my, sc3)?;
     }
     let p = model.predict(&x)?;
     let f1 = (t1, panhead_ml::BinaryCurve::confusion(&labels, &p, t1));
