@@ -26,7 +26,7 @@
 //! nothing.
 //!
 //! The GAM ([`ModelSpec::GamPath`], the path GLM on each feature's `z`, `tanh z` and
-//! clipped `z²`) is a regression preset only; it is not drawn.
+//! clipped `z²`) is a preset for both tasks; it is not drawn.
 //!
 //! Random draws pick GBM with probability 1/2 and each of DRF, XRT, GLM and KNN with 1/8,
 //! since boosting gains most from tuning (as in H2O AutoML, which spends most of its budget
@@ -66,7 +66,7 @@ pub fn presets(task: Task) -> Vec<ModelSpec> {
         Task::Regression => (1.0 / 3.0, 1),
         Task::Classification => (0.4, 2),
     };
-    let mut list = vec![
+    vec![
         gbm(300, 0.05, 3, 0.8, 0.8),
         ModelSpec::RandomForest(trees(ff, leaf)),
         // A nearly unpenalised fit: where the relation is linear and clean (Table 3 at
@@ -84,6 +84,9 @@ pub fn presets(task: Task) -> Vec<ModelSpec> {
         // H2O's default GLM: l1 share 0.5 with a lambda search (inner CV needs some rows:
         // on a handful the fixed penalty above serves better, so it comes first).
         ModelSpec::GlmPath { l1_ratio: 0.5 },
+        // The path GLM on an additive basis of each feature (docs/ml.md: St_amp on the
+        // quick profile's Table 3 from 8.0 to 5.7 mm).
+        ModelSpec::GamPath { l1_ratio: 0.5 },
         gbm(400, 0.03, 4, 0.8, 0.8),
         gbm(400, 0.05, 2, 0.8, 0.8),
         gbm(100, 0.1, 6, 0.7, 0.6),
@@ -94,9 +97,7 @@ pub fn presets(task: Task) -> Vec<ModelSpec> {
             min_samples_leaf: 5,
             max_depth: 32,
         }),
-    ];
-    list.insert(6, ModelSpec::GamPath { l1_ratio: 0.5 });
-    list
+    ]
 }
 
 /// `count` random draws from the grid, seeded, skipping any spec already in `taken`.

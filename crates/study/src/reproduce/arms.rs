@@ -53,11 +53,11 @@ pub const DEVIATION_FEATURE: &str = "my_deviation_m";
 
 /// The column of `M_y`'s deviation's size (m): an arm is faulty when its |deviation|
 /// passes a threshold, which a tree can read from one split on this column but only from
-/// two on the signed one (on the quick profile it lifts `M_SA`'s Sc2 CV, docs/ml.md).
+/// two on the signed one (on the quick profile it lifts `M_SA`'s Sc2 CV, docs/reproduce.md).
 pub const ABS_DEVIATION_FEATURE: &str = "my_abs_deviation_m";
 
 /// The columns `M_SA` reads from `M_y` ([`DEVIATION_FEATURE`], [`ABS_DEVIATION_FEATURE`]),
-/// in that order, and their values for a deviation `d` (m).
+/// in that order; [`deviation_columns`] gives their values.
 pub const DEVIATION_FEATURES: [&str; 2] = [DEVIATION_FEATURE, ABS_DEVIATION_FEATURE];
 
 /// [`DEVIATION_FEATURES`]' values for `M_y`'s deviation `d` (m).
