@@ -207,6 +207,46 @@ pub(crate) const CASES: &[Case] = &[
         needle: "setup.deviation_calibration[0].g_leading",
         no_output: Some("ds_cal2"),
     },
+    Case {
+        files: &[(
+            "lag1.toml",
+            "name = \"c\"\n[setup]\ndetection_heave_lag = [[100.0, 28.0], [300.0, 60.0]]\n",
+        )],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/lag1.toml",
+            "--speed",
+            "300",
+            "--count",
+            "1",
+            "--out",
+            "{d}/ds_lag1",
+        ],
+        needle: "setup.detection_heave_lag[1].lag_m",
+        no_output: Some("ds_lag1"),
+    },
+    Case {
+        files: &[(
+            "lag2.toml",
+            "name = \"c\"\n[setup]\ndetection_heave_lag = [[300.0, 24.0], [100.0, 28.0]]\n",
+        )],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/lag2.toml",
+            "--speed",
+            "300",
+            "--count",
+            "1",
+            "--out",
+            "{d}/ds_lag2",
+        ],
+        needle: "setup.detection_heave_lag[1].speed_kmh",
+        no_output: Some("ds_lag2"),
+    },
     // Messages that once blamed the wrong thing.
     Case {
         files: &[(

@@ -160,7 +160,6 @@ pub fn recording_sections(
         .zip(windows)
         .map(|(range, windows)| {
             let table3 = table3_of(&windows, setup)?;
-            let arms = detect_arms(&windows, setup)?;
             // A section has windows, so samples: its mean speed exists.
             let mean_speed_kmh =
                 rec.mean_speed_kmh(range.0, range.1)
@@ -169,6 +168,7 @@ pub fn recording_sections(
                         value: range.0,
                         allowed: "at least two samples in every section".into(),
                     })?;
+            let arms = detect_arms(&windows, setup, mean_speed_kmh)?;
             Ok(RecordingSection {
                 range,
                 mean_speed_kmh,

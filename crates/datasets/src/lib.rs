@@ -69,6 +69,7 @@ pub mod simulation;
 pub mod solver_bench;
 pub mod strip_mass;
 pub mod summary;
+pub mod supports;
 pub mod table;
 pub mod trends;
 

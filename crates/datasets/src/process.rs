@@ -113,6 +113,10 @@ pub struct StripTrace {
     pub windows: StripSignals,
     /// `Rt_stag` of each window.
     pub rt: Vec<f64>,
+    /// The window means of the strip's heave acceleration, the mean of its right and left
+    /// sensors' (m/s²): the vertical motion that the span's elasticity makes periodic, which
+    /// places the line's supports ([`crate::StudySetup::detection_at`]).
+    pub heave: Vec<f64>,
 }
 
 /// A run's processed signals: the window grid and each strip's SAWP and `Rt_stag`.
@@ -371,6 +375,7 @@ impl Processor {
                         self.window_strip(
                             STRIPS[s],
                             &x[s][i0..i1],
+                            [&rec.acc[2 * s][i0..i1], &rec.acc[2 * s + 1][i0..i1]],
                             sawp[2 * s][i0..i1].to_vec(),
                             sawp[2 * s + 1][i0..i1].to_vec(),
                             section,
@@ -394,17 +399,26 @@ impl Processor {
         for strip in strips {
             let sawp_right = self.sawp(strip.right, dt)?;
             let sawp_left = self.sawp(strip.left, dt)?;
-            traces.push(self.window_strip(strip.name, strip.x, sawp_right, sawp_left, section)?);
+            traces.push(self.window_strip(
+                strip.name,
+                strip.x,
+                [strip.right, strip.left],
+                sawp_right,
+                sawp_left,
+                section,
+            )?);
         }
         Ok(on_one_grid(traces))
     }
 
     /// One strip's trace over `section` from its per-sample SAWP at positions `x`: the
-    /// window means and `Rt_stag`, with the window grid (starts, centres).
+    /// window means and `Rt_stag`, with the window grid (starts, centres); `acceleration`
+    /// holds the right and left sensors' samples, for the heave.
     fn window_strip(
         &self,
         name: &str,
         x: &[f64],
+        acceleration: [&[f64]; 2],
         sawp_right: Vec<f64>,
         sawp_left: Vec<f64>,
         section: (f64, f64),
@@ -418,11 +432,15 @@ impl Processor {
             sawp_left: left.mean,
         };
         let rt = windows.rt_stag()?;
+        let [r, l] = acceleration;
+        let heave: Vec<f64> = r.iter().zip(l).map(|(r, l)| 0.5 * (r + l)).collect();
+        let heave = window.apply(x, &heave, section.0, section.1)?.mean;
         let trace = StripTrace {
             sawp_right,
             sawp_left,
             windows,
             rt,
+            heave,
         };
         Ok((trace, right))
     }

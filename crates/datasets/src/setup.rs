@@ -9,7 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{check, DatasetError};
 use crate::line::{Line, LineConfig};
-use crate::process::Processing;
+use crate::process::{Processing, RunWindows};
+use crate::supports::heave_peak;
 
 /// Everything fixed across the simulations of a study: the line, the pantograph, the
 /// integration and the signal processing.
@@ -58,6 +59,16 @@ pub struct StudySetup {
     /// files when `None`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub deviation_calibration: Option<Vec<[f64; 5]>>,
+    /// Steady-arm detection's comb of one arm per span placed from the run's own heave
+    /// instead of fitted to the `Rt_stag` extrema: rows `[speed_kmh, lag_m]`, speeds
+    /// increasing, the distance by which the span-period component of the leading strip's
+    /// heave acceleration peaks after a support (interpolated linearly in the run's speed,
+    /// held at the ends; [`crate::supports`]). Used with `detection_one_per_span`. Default
+    /// [`crate::supports::DEFAULT_HEAVE_LAG`]; an empty list, or files written before it
+    /// existed (manifests, profiles; [`StudySetup::legacy_json`]), fit the comb to the
+    /// extrema.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub detection_heave_lag: Option<Vec<[f64; 2]>>,
 }
 
 /// The default `deviation_saturation_m`: `y₀` of `rt = g·artanh(y/y₀)` fitted (least
@@ -81,6 +92,7 @@ impl Default for StudySetup {
             detection_one_per_span: true,
             deviation_offset: false,
             deviation_calibration: None,
+            detection_heave_lag: Some(crate::supports::DEFAULT_HEAVE_LAG.to_vec()),
         }
     }
 }
@@ -96,10 +108,10 @@ impl StudySetup {
         })
     }
 
-    /// Reads a setup written as JSON before `deviation_saturation_m` or
-    /// `detection_one_per_span` existed as what it was made with: a missing key of the
-    /// object `setup` is set to `null` (the straight-line reading) or `false` (every
-    /// extremum). Readers of stored manifests and profiles call this first; files a user
+    /// Reads a setup written as JSON before `deviation_saturation_m`,
+    /// `detection_one_per_span` or `detection_heave_lag` existed as what it was made with:
+    /// a missing key of the object `setup` is set to `null` (the straight-line reading; the
+    /// comb fitted to the extrema) or `false` (every extremum). Readers of stored manifests and profiles call this first; files a user
     /// writes (TOML) take the current defaults instead.
     pub fn legacy_json(setup: &mut serde_json::Value) {
         if let Some(map) = setup.as_object_mut() {
@@ -107,6 +119,8 @@ impl StudySetup {
                 .or_insert(serde_json::Value::Null);
             map.entry("detection_one_per_span")
                 .or_insert(serde_json::Value::Bool(false));
+            map.entry("detection_heave_lag")
+                .or_insert(serde_json::Value::Null);
         }
     }
 
@@ -125,23 +139,24 @@ impl StudySetup {
                     allowed: "at least one row [speed_kmh, y0, g, y0, g]".into(),
                 });
             }
+            check_speed_rows("setup.deviation_calibration", rows)?;
             for (i, r) in rows.iter().enumerate() {
-                let field = |k: &str| format!("setup.deviation_calibration[{i}].{k}");
-                check(&field("speed_kmh"), r[0], r[0] > 0.0, "finite and > 0 km/h")?;
-                if i > 0 {
-                    check(
-                        &field("speed_kmh"),
-                        r[0],
-                        r[0] > rows[i - 1][0],
-                        "above the row before (speeds increasing)",
-                    )?;
-                }
                 for (k, v) in ["y0_leading", "g_leading", "y0_trailing", "g_trailing"]
                     .iter()
                     .zip(&r[1..])
                 {
-                    check(&field(k), *v, *v > 0.0, "finite and > 0")?;
+                    let field = format!("setup.deviation_calibration[{i}].{k}");
+                    check(&field, *v, *v > 0.0, "finite and > 0")?;
                 }
+            }
+        }
+        if let Some(rows) = &self.detection_heave_lag {
+            check_speed_rows("setup.detection_heave_lag", rows)?;
+            let span = self.line.catenary.geometry.span_length;
+            for (i, r) in rows.iter().enumerate() {
+                let field = format!("setup.detection_heave_lag[{i}].lag_m");
+                let allowed = format!("from 0 to below the span, {span} m");
+                check(&field, r[1], (0.0..span).contains(&r[1]), &allowed)?;
             }
         }
         for (field, v) in [
@@ -157,20 +172,14 @@ impl StudySetup {
     /// `deviation_calibration` at `speed_kmh`: `[[y₀, g] leading, [y₀, g] trailing]`,
     /// linear between rows and held beyond them; `None` when not set.
     pub fn deviation_fixed(&self, speed_kmh: f64) -> Option<[[f64; 2]; 2]> {
-        let rows = self.deviation_calibration.as_ref()?;
-        let at = |r: &[f64; 5]| [[r[1], r[2]], [r[3], r[4]]];
-        let (first, last) = (rows.first()?, rows.last()?);
-        if speed_kmh <= first[0] {
-            return Some(at(first));
-        }
-        if speed_kmh >= last[0] {
-            return Some(at(last));
-        }
-        let k = rows.partition_point(|r| r[0] <= speed_kmh);
-        let (a, b) = (&rows[k - 1], &rows[k]);
-        let t = (speed_kmh - a[0]) / (b[0] - a[0]);
-        let mix = |j: usize| a[j] + t * (b[j] - a[j]);
-        Some([[mix(1), mix(2)], [mix(3), mix(4)]])
+        let r = at_speed(self.deviation_calibration.as_ref()?, speed_kmh)?;
+        Some([[r[1], r[2]], [r[3], r[4]]])
+    }
+
+    /// `detection_heave_lag` at `speed_kmh` (m), linear between rows and held beyond them;
+    /// `None` when not set or empty.
+    pub fn heave_lag(&self, speed_kmh: f64) -> Option<f64> {
+        Some(at_speed(self.detection_heave_lag.as_ref()?, speed_kmh)?[1])
     }
 
     /// The steady-arm detection this setup asks for.
@@ -182,6 +191,55 @@ impl StudySetup {
             span: self
                 .detection_one_per_span
                 .then_some(self.line.catenary.geometry.span_length),
+            teeth: None,
         }
     }
+
+    /// The steady-arm detection for a run (or recording section) processed into `windows`
+    /// at `speed_kmh`: [`StudySetup::detection`], with the comb's teeth placed from the
+    /// leading strip's heave ([`crate::supports::heave_peak`]) less the lag at that speed
+    /// when `detection_heave_lag` is set and the run has a span-period heave.
+    pub fn detection_at(&self, windows: &RunWindows, speed_kmh: f64) -> DetectionConfig {
+        let mut config = self.detection();
+        if let (Some(span), Some(lag)) = (config.span, self.heave_lag(speed_kmh)) {
+            config.teeth = heave_peak(windows, config.spacing, span).map(|peak| peak - lag);
+        }
+        config
+    }
+}
+
+/// Checks rows whose first column is a speed: finite, > 0 km/h, increasing.
+fn check_speed_rows<const N: usize>(name: &str, rows: &[[f64; N]]) -> Result<(), DatasetError> {
+    for (i, r) in rows.iter().enumerate() {
+        let field = format!("{name}[{i}].speed_kmh");
+        check(&field, r[0], r[0] > 0.0, "finite and > 0 km/h")?;
+        if i > 0 {
+            check(
+                &field,
+                r[0],
+                r[0] > rows[i - 1][0],
+                "above the row before (speeds increasing)",
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The row of `rows` (speeds increasing in the first column) at `speed_kmh`: linear
+/// between rows, held beyond them; `None` when empty or at a NaN speed.
+fn at_speed<const N: usize>(rows: &[[f64; N]], speed_kmh: f64) -> Option<[f64; N]> {
+    let (first, last) = (rows.first()?, rows.last()?);
+    if speed_kmh.is_nan() {
+        return None;
+    }
+    if speed_kmh <= first[0] {
+        return Some(*first);
+    }
+    if speed_kmh >= last[0] {
+        return Some(*last);
+    }
+    let k = rows.partition_point(|r| r[0] <= speed_kmh);
+    let (a, b) = (&rows[k - 1], &rows[k]);
+    let t = (speed_kmh - a[0]) / (b[0] - a[0]);
+    Some(std::array::from_fn(|j| a[j] + t * (b[j] - a[j])))
 }

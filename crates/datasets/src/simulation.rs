@@ -99,15 +99,17 @@ pub fn table3_of(windows: &RunWindows, setup: &StudySetup) -> Result<Vec<f64>, D
     Ok(features)
 }
 
-/// The steady arms found on the leading strip's `Rt_stag` (paper §5.1.3).
+/// The steady arms found on the leading strip's `Rt_stag` (paper §5.1.3), the comb of one
+/// per span placed for a run at `speed_kmh` ([`StudySetup::detection_at`]).
 pub fn detect_arms(
     windows: &RunWindows,
     setup: &StudySetup,
+    speed_kmh: f64,
 ) -> Result<Vec<SteadyArm>, DatasetError> {
     Ok(detect_steady_arms(
         &windows.strips[0].rt,
         windows.centre[0],
-        &setup.detection(),
+        &setup.detection_at(windows, speed_kmh),
     )?)
 }
 
@@ -357,7 +359,7 @@ pub(crate) fn process(
             faulty: stagger.is_faulty(i, faulty_threshold),
         })
         .collect();
-    let found = detect_arms(&windows, setup)?;
+    let found = detect_arms(&windows, setup, c.speed_kmh)?;
     // Each detection takes the nearest unmatched arm within a quarter span, of any kind.
     let arms_x: Vec<f64> = arms.iter().map(|a| a.x_m).collect();
     let quarter = line.span() / 4.0;

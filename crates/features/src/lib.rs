@@ -18,7 +18,9 @@
 //! - Steady arms: every peak and notch of `Rt_stag` past the thresholds (the paper's
 //!   rule), or, with [`DetectionConfig::span`], at most one per span on a comb fitted to
 //!   the detections ([`one_per_span`], [`comb_phase`]) and an arm `placed` at each tooth
-//!   inside the signal that kept none.
+//!   inside the signal that kept none. With [`DetectionConfig::teeth`] the comb is known
+//!   beforehand (e.g. [`span_phase`] of a signal tied to the supports) and every tooth gets
+//!   an arm, however weak the stagger.
 //!
 //! ## Example
 //! ```
@@ -49,8 +51,8 @@ pub mod table4;
 pub use error::FeatureError;
 pub use peaks::{find_peaks, local_maxima, Peak};
 pub use steady_arm::{
-    comb_phase, detect_steady_arms, match_arms, one_per_span, DetectionConfig, Extremum, SteadyArm,
-    COMB_MIN_DETECTIONS,
+    comb_phase, detect_steady_arms, match_arms, one_per_span, span_phase, DetectionConfig,
+    Extremum, SteadyArm, COMB_MIN_DETECTIONS,
 };
 pub use strip::StripSignals;
 pub use table::FeatureTable;

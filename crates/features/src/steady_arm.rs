@@ -20,6 +20,12 @@ pub struct DetectionConfig {
     /// an arm is placed at every tooth that kept none (prominence 0). `None`: every
     /// extremum that passes the thresholds (the paper's rule).
     pub span: Option<f64>,
+    /// Where the comb's teeth stand, when known before the detections (m: a tooth at every
+    /// `teeth + k·span`; e.g. from [`span_phase`] of a signal tied to the line's
+    /// supports). With [`span`](Self::span), the comb is not fitted to the detections and
+    /// an arm is placed at every tooth however few extrema were found; without, unused.
+    /// `None`: the comb is fitted ([`comb_phase`]).
+    pub teeth: Option<f64>,
 }
 
 impl Default for DetectionConfig {
@@ -30,6 +36,7 @@ impl Default for DetectionConfig {
             min_width: 10.0,
             spacing: 1.25,
             span: None,
+            teeth: None,
         }
     }
 }
@@ -81,6 +88,13 @@ pub fn detect_steady_arms(
             _ => {}
         }
     }
+    if let Some(t) = config.teeth.filter(|t| !t.is_finite()) {
+        return Err(FeatureError::InvalidParameter {
+            field: "teeth".into(),
+            value: t,
+            allowed: "finite (m)".into(),
+        });
+    }
     let min_width = config.min_width / config.spacing;
     let mut arms = Vec::new();
     let neg: Vec<f64> = rt.iter().map(|v| -v).collect();
@@ -98,7 +112,14 @@ pub fn detect_steady_arms(
     }
     arms.sort_by_key(|a| a.window);
     Ok(match config.span {
-        Some(span) => comb_arms(arms, span, first_position, config.spacing, rt.len()),
+        Some(span) => {
+            let grid = Grid {
+                first_position,
+                spacing: config.spacing,
+                n: rt.len(),
+            };
+            comb_arms(arms, span, config.teeth, &grid, rt)
+        }
         None => arms,
     })
 }
@@ -138,9 +159,14 @@ fn tooth_offset(x: f64, x0: f64, span: f64) -> f64 {
 /// its most prominent detection within a quarter span; detections farther from every
 /// tooth are dropped. Returns them by position.
 pub fn one_per_span(arms: Vec<SteadyArm>, span: f64) -> Vec<SteadyArm> {
-    let Some(x0) = comb_phase(&arms, span) else {
-        return arms;
-    };
+    match comb_phase(&arms, span) {
+        Some(x0) => one_per_tooth(arms, span, x0),
+        None => arms,
+    }
+}
+
+/// [`one_per_span`] on the comb `x0 + k·span` (m) given.
+fn one_per_tooth(arms: Vec<SteadyArm>, span: f64, x0: f64) -> Vec<SteadyArm> {
     let mut teeth: std::collections::BTreeMap<i64, SteadyArm> = Default::default();
     for a in arms {
         if tooth_offset(a.position, x0, span).abs() > span / 4.0 {
@@ -155,27 +181,43 @@ pub fn one_per_span(arms: Vec<SteadyArm>, span: f64) -> Vec<SteadyArm> {
     teeth.into_values().collect()
 }
 
-/// [`one_per_span`], then an arm placed at every tooth of the comb inside the signal
-/// (`n` windows from `first_position`, `spacing` apart) that kept no detection: its
-/// window is the tooth's, its kind alternates with the nearest detection's (arms zig-zag),
-/// its prominence and width are 0 and it is marked `placed`. Needs
-/// [`COMB_MIN_DETECTIONS`] detections; with fewer, returns them as found. The kinds of
-/// the found detections are not required to alternate: on a line of little stagger the
+/// The window grid of a signal: `n` windows from `first_position`, `spacing` apart (m).
+struct Grid {
+    first_position: f64,
+    spacing: f64,
+    n: usize,
+}
+
+/// [`one_per_span`] (on the comb `teeth` when given), then an arm placed at every tooth of
+/// the comb inside the signal that kept no detection: its window is the tooth's, its kind
+/// alternates with the nearest detection's (arms zig-zag), or with none the sign of `rt`
+/// there; its prominence and width are 0 and it is marked `placed`. A fitted comb needs
+/// [`COMB_MIN_DETECTIONS`] detections; with fewer, returns them as found. The kinds of the
+/// found detections are not required to alternate: on a line of little stagger the
 /// extrema follow the arms' deviations, not the zig-zag, and still stand at the arms.
 fn comb_arms(
     found: Vec<SteadyArm>,
     span: f64,
-    first_position: f64,
-    spacing: f64,
-    n: usize,
+    teeth: Option<f64>,
+    grid: &Grid,
+    rt: &[f64],
 ) -> Vec<SteadyArm> {
-    if found.len() < COMB_MIN_DETECTIONS {
-        return found;
-    }
-    let kept = one_per_span(found, span);
-    let Some(x0) = comb_phase(&kept, span) else {
-        return kept;
+    let (kept, x0) = match teeth {
+        Some(x0) => (one_per_tooth(found, span, x0), x0),
+        None if found.len() < COMB_MIN_DETECTIONS => return found,
+        None => {
+            let kept = one_per_span(found, span);
+            match comb_phase(&kept, span) {
+                Some(x0) => (kept, x0),
+                None => return kept,
+            }
+        }
     };
+    let Grid {
+        first_position,
+        spacing,
+        n,
+    } = *grid;
     let tooth = |x: f64| ((x - x0) / span).round() as i64;
     let last = first_position + (n.max(1) - 1) as f64 * spacing;
     // More teeth than windows: a span below the grid's spacing has nowhere to place arms
@@ -190,16 +232,17 @@ fn comb_arms(
         if window < 0.0 || window >= n as f64 || kept.iter().any(|a| tooth(a.position) == k) {
             continue;
         }
-        let nearest = kept
-            .iter()
-            .min_by_key(|a| (tooth(a.position) - k).abs())
-            .expect("kept holds at least the comb's detections");
-        let kind = match ((tooth(nearest.position) - k).rem_euclid(2), nearest.kind) {
-            (0, kind) => kind,
-            (_, Extremum::Peak) => Extremum::Notch,
-            (_, Extremum::Notch) => Extremum::Peak,
-        };
         let window = window as usize;
+        let nearest = kept.iter().min_by_key(|a| (tooth(a.position) - k).abs());
+        let kind = match nearest {
+            Some(a) if (tooth(a.position) - k).rem_euclid(2) == 0 => a.kind,
+            Some(a) => match a.kind {
+                Extremum::Peak => Extremum::Notch,
+                Extremum::Notch => Extremum::Peak,
+            },
+            None if rt[window] >= 0.0 => Extremum::Peak,
+            None => Extremum::Notch,
+        };
         arms.push(SteadyArm {
             window,
             position: first_position + window as f64 * spacing,
@@ -211,6 +254,53 @@ fn comb_arms(
     }
     arms.sort_by_key(|a| a.window);
     arms
+}
+
+/// Where the component of period `span` (m) of `values` (one per window, the first at
+/// `first_position`, `spacing` apart; m) peaks: the `x_h` in `(-span/2, span/2]` of the
+/// least-squares fit `m + A·cos(2π(x − x_h)/span)` to the values. `None` when there is
+/// none: fewer than three windows, no component of that period, or a bad `span` or
+/// `spacing`.
+pub fn span_phase(values: &[f64], first_position: f64, spacing: f64, span: f64) -> Option<f64> {
+    use std::f64::consts::TAU;
+    if values.len() < 3 || !(span > 0.0 && spacing > 0.0 && span.is_finite()) {
+        return None;
+    }
+    // Normal equations of v ≈ m + a·cos t + b·sin t.
+    let (mut g, mut r) = ([[0.0; 3]; 3], [0.0; 3]);
+    for (k, v) in values.iter().enumerate() {
+        let t = TAU * (first_position + k as f64 * spacing) / span;
+        let basis = [1.0, t.cos(), t.sin()];
+        for i in 0..3 {
+            r[i] += basis[i] * v;
+            for j in 0..3 {
+                g[i][j] += basis[i] * basis[j];
+            }
+        }
+    }
+    let [_, a, b] = solve3(g, r)?;
+    let x = b.atan2(a) * span / TAU;
+    (x.is_finite() && (a != 0.0 || b != 0.0)).then_some(if x <= -span / 2.0 { x + span } else { x })
+}
+
+/// `g·u = r` by Cramer's rule; `None` when `g` is singular.
+fn solve3(g: [[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(g);
+    if !(d.abs() > 1e-12 * g[0][0].powi(3)) {
+        return None;
+    }
+    Some(std::array::from_fn(|c| {
+        let mut m = g;
+        for (row, v) in m.iter_mut().zip(r) {
+            row[c] = v;
+        }
+        det(m) / d
+    }))
 }
 
 /// The one rule that matches detected steady arms to the true ones: each detection, in

@@ -2,8 +2,8 @@
 //! whose features are known in closed form.
 
 use panhead_features::{
-    detect_steady_arms, strip_feature_names, table3, table4, table4_names, DetectionConfig,
-    Extremum, FeatureError, FeatureTable, SteadyArm, StripSignals, Table3Config,
+    detect_steady_arms, span_phase, strip_feature_names, table3, table4, table4_names,
+    DetectionConfig, Extremum, FeatureError, FeatureTable, SteadyArm, StripSignals, Table3Config,
 };
 
 const HOP: f64 = 1.25;
@@ -260,4 +260,94 @@ fn bad_signals_are_errors() {
     ));
     let tiny = strip("leading", 0.4, 0.0, 3);
     assert!(table3(&[tiny], &Table3Config::default()).is_err());
+}
+
+#[test]
+fn span_phase_finds_where_a_sinusoid_of_the_span_peaks() {
+    // A cosine of the span's period peaking 12 m after each multiple of 55 m plus a
+    // constant, over 10.3 spans from 2.5 m: exact. A component of another period, 17 m,
+    // leaks a little into the fit.
+    let (first, spacing, span) = (2.5, 1.25, 55.0);
+    for peak in [12.0, -20.0, 27.0] {
+        for (other, tolerance) in [(0.0, 1e-9), (0.4, 0.1)] {
+            let v: Vec<f64> = (0..453)
+                .map(|k| {
+                    let x = first + k as f64 * spacing;
+                    3.0 + 0.7 * (std::f64::consts::TAU * (x - peak) / span).cos()
+                        + other * (std::f64::consts::TAU * x / 17.0).sin()
+                })
+                .collect();
+            let got = span_phase(&v, first, spacing, span).unwrap();
+            let d = (got - peak) / span;
+            assert!(
+                (d - d.round()).abs() * span < tolerance,
+                "{got} against {peak}"
+            );
+            assert!(got > -span / 2.0 && got <= span / 2.0);
+        }
+    }
+    assert_eq!(span_phase(&[1.0; 100], 0.0, 1.25, 55.0), None);
+    assert_eq!(span_phase(&[1.0], 0.0, 1.25, 55.0), None);
+    assert_eq!(span_phase(&[1.0, 2.0, 3.0], 0.0, 1.25, 0.0), None);
+}
+
+#[test]
+fn known_teeth_place_an_arm_at_every_tooth_however_weak_the_signal() {
+    // No extremum passes the thresholds: a fitted comb has nothing to stand on, known
+    // teeth place all 14 arms, of the kind the sign of Rt shows at each.
+    let rt: Vec<f64> = (0..616)
+        .map(|k| 0.01 * (std::f64::consts::TAU * k as f64 * 1.25 / 110.0).cos())
+        .collect();
+    let fitted = DetectionConfig {
+        span: Some(55.0),
+        ..DetectionConfig::default()
+    };
+    assert!(detect_steady_arms(&rt, 0.0, &fitted).unwrap().is_empty());
+    let known = DetectionConfig {
+        teeth: Some(0.0),
+        ..fitted
+    };
+    let arms = detect_steady_arms(&rt, 0.0, &known).unwrap();
+    assert_eq!(arms.len(), 14);
+    for (k, a) in arms.iter().enumerate() {
+        assert!(a.placed && a.prominence == 0.0);
+        assert_eq!(a.position, 55.0 * k as f64);
+        let kind = if k % 2 == 0 {
+            Extremum::Peak
+        } else {
+            Extremum::Notch
+        };
+        assert_eq!(a.kind, kind, "{a:?}");
+    }
+    // Teeth a quarter span and more off every extremum drop them: a clean zig-zag's
+    // extrema stand at multiples of 55 m, the teeth at 27.5 m + k·55 m keep none of them.
+    let clean = strip("leading", 0.4, 0.0, 616).rt_stag().unwrap();
+    let off = DetectionConfig {
+        teeth: Some(27.5),
+        ..fitted
+    };
+    let arms = detect_steady_arms(&clean, 0.0, &off).unwrap();
+    assert!(arms.iter().all(|a| a.placed), "{arms:?}");
+    // On the right teeth the found extrema are kept where they are.
+    let on = DetectionConfig {
+        teeth: Some(0.0),
+        ..fitted
+    };
+    let arms = detect_steady_arms(&clean, 0.0, &on).unwrap();
+    assert_eq!(arms.iter().filter(|a| !a.placed).count(), 13);
+    // Teeth are unused without a span, and must be finite.
+    let unused = DetectionConfig {
+        teeth: Some(27.5),
+        ..DetectionConfig::default()
+    };
+    assert_eq!(
+        detect_steady_arms(&clean, 0.0, &unused).unwrap(),
+        detect_steady_arms(&clean, 0.0, &DetectionConfig::default()).unwrap()
+    );
+    let bad = DetectionConfig {
+        teeth: Some(f64::NAN),
+        ..fitted
+    };
+    let e = detect_steady_arms(&clean, 0.0, &bad).unwrap_err();
+    assert!(e.to_string().contains("teeth"), "{e}");
 }

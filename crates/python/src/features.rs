@@ -33,6 +33,7 @@ pub fn detect_steady_arms<'py>(
         min_width,
         spacing,
         span,
+        teeth: None,
     };
     let arms = py
         .detach(|| panhead_features::detect_steady_arms(rt, first_centre, &config))
