@@ -13,10 +13,12 @@ use crate::errors::value;
 /// Steady arms on a strip's windowed `Rt_stag` (one value per window, the first window's
 /// centre at `first_centre` m, windows `spacing` m apart): peaks and notches of at least
 /// `min_prominence` and `min_width` m at half prominence (paper §5.1.3), or with `span`
-/// (m) at most one per span on a fitted comb. A list of dicts `{window, position, kind,
-/// prominence, width, placed}` by increasing position.
+/// (m) at most one per span on a comb, fitted to the extrema or, with `teeth` (m), known:
+/// a tooth at every `teeth + k·span`, each with an arm. A list of dicts `{window, position,
+/// kind, prominence, width, placed}` by increasing position.
 #[pyfunction]
-#[pyo3(signature = (rt, first_centre, *, min_prominence=0.15, min_width=10.0, spacing=1.25, span=None))]
+#[pyo3(signature = (rt, first_centre, *, min_prominence=0.15, min_width=10.0, spacing=1.25, span=None, teeth=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn detect_steady_arms<'py>(
     py: Python<'py>,
     rt: &Bound<'py, PyAny>,
@@ -25,6 +27,7 @@ pub fn detect_steady_arms<'py>(
     min_width: f64,
     spacing: f64,
     span: Option<f64>,
+    teeth: Option<f64>,
 ) -> PyResult<Bound<'py, PyList>> {
     let rt = signal("rt", rt, 1)?;
     let rt = rt.as_slice()?;
@@ -33,7 +36,7 @@ pub fn detect_steady_arms<'py>(
         min_width,
         spacing,
         span,
-        teeth: None,
+        teeth,
     };
     let arms = py
         .detach(|| panhead_features::detect_steady_arms(rt, first_centre, &config))

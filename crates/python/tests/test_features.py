@@ -23,6 +23,19 @@ def test_detects_the_arms_of_a_zigzag():
         assert a["prominence"] == pytest.approx(1.0, abs=0.01) or a["window"] in (0, 615)
 
 
+def test_known_teeth_place_every_arm_of_a_weak_zigzag():
+    # Too weak for the thresholds: nothing found, but known teeth place an arm at each.
+    k = np.arange(616)
+    rt = 0.01 * np.cos(2 * np.pi * k * 1.25 / 110.0)
+    assert panhead.features.detect_steady_arms(rt, 0.0, span=55.0) == []
+    arms = panhead.features.detect_steady_arms(rt, 0.0, span=55.0, teeth=0.0)
+    assert [a["position"] for a in arms] == [55.0 * i for i in range(14)]
+    assert all(a["placed"] for a in arms)
+    assert [a["kind"] for a in arms[:2]] == ["peak", "notch"]
+    with pytest.raises(ValueError, match="teeth"):
+        panhead.features.detect_steady_arms(rt, 0.0, span=55.0, teeth=float("nan"))
+
+
 def test_table3_and_table4_reproduce_a_simulations_rows():
     run = panhead.simulate(config=str(FIXTURES / "tiny_run.toml"))
     w = run["windows"]

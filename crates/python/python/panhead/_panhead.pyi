@@ -43,7 +43,8 @@ def window_means(values: Array, positions: Array, *, window: float = 5.0,
 
 def detect_steady_arms(rt: Array, first_centre: float, *, min_prominence: float = 0.15,
                        min_width: float = 10.0, spacing: float = 1.25,
-                       span: Optional[float] = None) -> list[dict[str, Any]]: ...
+                       span: Optional[float] = None,
+                       teeth: Optional[float] = None) -> list[dict[str, Any]]: ...
 
 def table3(strips: Mapping[str, Tuple[Array, Array]], *, extremum_prominence: float = 0.2,
            spacing: float = 1.25) -> dict[str, float]: ...
