@@ -115,7 +115,7 @@ pub struct StripTrace {
     pub rt: Vec<f64>,
     /// The window means of the strip's heave acceleration, the mean of its right and left
     /// sensors' (m/s²): the vertical motion that the span's elasticity makes periodic, which
-    /// places the line's supports ([`crate::StudySetup::detection_at`]).
+    /// places the line's supports ([`RunWindows::heave_peak`]).
     pub heave: Vec<f64>,
 }
 
@@ -131,6 +131,14 @@ pub struct RunWindows {
 }
 
 impl RunWindows {
+    /// Where (m, in `(-span/2, span/2]`) the span-period component of the leading strip's
+    /// heave acceleration peaks, on the window grid (`spacing` m apart;
+    /// [`panhead_features::span_phase`]); `None` without one.
+    pub fn heave_peak(&self, spacing: f64, span: f64) -> Option<f64> {
+        let strip = self.strips.first()?;
+        panhead_features::span_phase(&strip.heave, *self.centre.first()?, spacing, span)
+    }
+
     /// The strip named `name`.
     pub fn strip(&self, name: &str) -> Option<&StripTrace> {
         self.strips.iter().find(|s| s.windows.name == name)

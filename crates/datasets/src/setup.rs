@@ -10,7 +10,6 @@ use serde::{Deserialize, Serialize};
 use crate::error::{check, DatasetError};
 use crate::line::{Line, LineConfig};
 use crate::process::{Processing, RunWindows};
-use crate::supports::heave_peak;
 
 /// Everything fixed across the simulations of a study: the line, the pantograph, the
 /// integration and the signal processing.
@@ -64,7 +63,7 @@ pub struct StudySetup {
     /// increasing, the distance by which the span-period component of the leading strip's
     /// heave acceleration peaks after a support (interpolated linearly in the run's speed,
     /// held at the ends; [`crate::supports`]). Used with `detection_one_per_span`. Default
-    /// [`crate::supports::DEFAULT_HEAVE_LAG`]; an empty list, or files written before it
+    /// [`DEFAULT_HEAVE_LAG`]; an empty list, or files written before it
     /// existed (manifests, profiles; [`StudySetup::legacy_json`]), fit the comb to the
     /// extrema.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -77,6 +76,30 @@ pub struct StudySetup {
 /// band): 0.460 m for the leading strip, 0.386 m for the trailing one
 /// (`docs/lateral-signal.md`). A property of the line and pantograph, not of any dataset.
 pub const DEFAULT_SATURATION: [f64; 2] = [0.460, 0.386];
+
+/// The default `detection_heave_lag`: rows `[speed_kmh, lag_m]`, the distance (m) by which
+/// the span-period component of the leading strip's heave acceleration peaks after a
+/// support, on the default line and pantograph with no randomness (a centred 0.2 m
+/// zig-zag; [`crate::supports::fit_heave_lag`] at these speeds, `cargo run --release -p panhead-datasets
+/// --example heave_lag`). The step between 150 and 160 km/h is the pantograph frame's
+/// resonance with the span's passing frequency (0.76–0.81 Hz). A property of the line and pantograph, not
+/// of any dataset.
+pub const DEFAULT_HEAVE_LAG: [[f64; 2]; 14] = [
+    [50.0, 27.96],
+    [80.0, 28.15],
+    [100.0, 28.56],
+    [120.0, 28.07],
+    [140.0, 28.38],
+    [150.0, 27.19],
+    [160.0, 21.38],
+    [170.0, 22.88],
+    [180.0, 24.61],
+    [200.0, 24.99],
+    [230.0, 22.80],
+    [260.0, 24.21],
+    [300.0, 23.82],
+    [350.0, 24.56],
+];
 
 impl Default for StudySetup {
     fn default() -> Self {
@@ -92,7 +115,7 @@ impl Default for StudySetup {
             detection_one_per_span: true,
             deviation_offset: false,
             deviation_calibration: None,
-            detection_heave_lag: Some(crate::supports::DEFAULT_HEAVE_LAG.to_vec()),
+            detection_heave_lag: Some(DEFAULT_HEAVE_LAG.to_vec()),
         }
     }
 }
@@ -197,12 +220,14 @@ impl StudySetup {
 
     /// The steady-arm detection for a run (or recording section) processed into `windows`
     /// at `speed_kmh`: [`StudySetup::detection`], with the comb's teeth placed from the
-    /// leading strip's heave ([`crate::supports::heave_peak`]) less the lag at that speed
+    /// leading strip's heave ([`RunWindows::heave_peak`]) less the lag at that speed
     /// when `detection_heave_lag` is set and the run has a span-period heave.
     pub fn detection_at(&self, windows: &RunWindows, speed_kmh: f64) -> DetectionConfig {
         let mut config = self.detection();
         if let (Some(span), Some(lag)) = (config.span, self.heave_lag(speed_kmh)) {
-            config.teeth = heave_peak(windows, config.spacing, span).map(|peak| peak - lag);
+            config.teeth = windows
+                .heave_peak(config.spacing, span)
+                .map(|peak| peak - lag);
         }
         config
     }

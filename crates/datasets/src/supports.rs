@@ -2,15 +2,15 @@
 //! varies from the supports to mid-span, so the pantograph's heave has a component of the
 //! span's period whose phase is tied to the supports whatever the stagger. Its lag behind
 //! the supports depends on the speed (the pantograph's frame filters the span's passing
-//! frequency, 0.3–1.8 Hz at 60–350 km/h); [`DEFAULT_HEAVE_LAG`] holds it for the default
+//! frequency, 0.25–1.8 Hz at 50–350 km/h); [`DEFAULT_HEAVE_LAG`] holds it for the default
 //! line and pantograph, [`fit_heave_lag`] measures it for any.
 //!
 //! Steady-arm detection puts its comb of one arm per span there
-//! ([`StudySetup::detection_at`], [`panhead_features::DetectionConfig::teeth`]), so a run
+//! ([`StudySetup::detection_at`], [`RunWindows::heave_peak`],
+//! [`panhead_features::DetectionConfig::teeth`]), so a run
 //! of little stagger, whose `Rt_stag` extrema are noise, still finds its arms where they
 //! are.
 
-use panhead_features::span_phase;
 use panhead_ocl_model::{StaggerConfig, StaggerGeometry};
 
 use crate::error::DatasetError;
@@ -19,48 +19,18 @@ use crate::process::{Processor, RunWindows};
 use crate::runner::{run_cases, RunCase};
 use crate::setup::StudySetup;
 
-/// The default `detection_heave_lag`: rows `[speed_kmh, lag_m]`, the distance (m) by which
-/// the span-period component of the leading strip's heave acceleration peaks after a
-/// support, on the default line and pantograph with no randomness (a centred 0.2 m
-/// zig-zag; [`fit_heave_lag`] at these speeds, `cargo run --release -p panhead-datasets
-/// --example heave_lag`). The step between 150 and 160 km/h is the pantograph frame's
-/// resonance with the span's passing frequency (0.76–0.81 Hz). A property of the line and pantograph, not
-/// of any dataset.
-pub const DEFAULT_HEAVE_LAG: [[f64; 2]; 14] = [
-    [50.0, 27.96],
-    [80.0, 28.15],
-    [100.0, 28.56],
-    [120.0, 28.07],
-    [140.0, 28.38],
-    [150.0, 27.19],
-    [160.0, 21.38],
-    [170.0, 22.88],
-    [180.0, 24.61],
-    [200.0, 24.99],
-    [230.0, 22.80],
-    [260.0, 24.21],
-    [300.0, 23.82],
-    [350.0, 24.56],
-];
+pub use crate::setup::DEFAULT_HEAVE_LAG;
 
 /// The speeds of [`DEFAULT_HEAVE_LAG`] (km/h).
 pub fn default_heave_lag_speeds() -> Vec<f64> {
     DEFAULT_HEAVE_LAG.iter().map(|r| r[0]).collect()
 }
 
-/// Where (m, in `(-span/2, span/2]`) the span-period component of the leading strip's
-/// heave acceleration peaks in `windows` (on its window grid, `spacing` m apart); `None`
-/// without one.
-pub fn heave_peak(windows: &RunWindows, spacing: f64, span: f64) -> Option<f64> {
-    let strip = windows.strips.first()?;
-    span_phase(&strip.heave, *windows.centre.first()?, spacing, span)
-}
-
 /// How far (m, in `[0, span)`) the heave's span-period peak of `windows` lies after the
 /// supports of `line` (evenly spaced, the first at `line.supports()[0]`).
 pub fn heave_lag(windows: &RunWindows, line: &Line, spacing: f64) -> Option<f64> {
     let span = line.span();
-    let peak = heave_peak(windows, spacing, span)?;
+    let peak = windows.heave_peak(spacing, span)?;
     Some((peak - line.supports()[0]).rem_euclid(span))
 }
 
