@@ -80,10 +80,10 @@ pub const DEFAULT_SATURATION: [f64; 2] = [0.460, 0.386];
 /// The default `detection_heave_lag`: rows `[speed_kmh, lag_m]`, the distance (m) by which
 /// the span-period component of the leading strip's heave acceleration peaks after a
 /// support, on the default line and pantograph with no randomness (a centred 0.2 m
-/// zig-zag; [`crate::supports::fit_heave_lag`] at these speeds, `cargo run --release -p panhead-datasets
-/// --example heave_lag`). The step between 150 and 160 km/h is the pantograph frame's
-/// resonance with the span's passing frequency (0.76–0.81 Hz). A property of the line and pantograph, not
-/// of any dataset.
+/// zig-zag; [`crate::supports::fit_heave_lag`] at these speeds, `cargo run --release -p
+/// panhead-datasets --example heave_lag`). The step between 150 and 160 km/h is the
+/// pantograph frame's resonance with the span's passing frequency (0.76–0.81 Hz). A
+/// property of the line and pantograph, not of any dataset.
 pub const DEFAULT_HEAVE_LAG: [[f64; 2]; 14] = [
     [50.0, 27.96],
     [80.0, 28.15],
@@ -134,8 +134,9 @@ impl StudySetup {
     /// Reads a setup written as JSON before `deviation_saturation_m`,
     /// `detection_one_per_span` or `detection_heave_lag` existed as what it was made with:
     /// a missing key of the object `setup` is set to `null` (the straight-line reading; the
-    /// comb fitted to the extrema) or `false` (every extremum). Readers of stored manifests and profiles call this first; files a user
-    /// writes (TOML) take the current defaults instead.
+    /// comb fitted to the extrema) or `false` (every extremum). Readers of stored manifests
+    /// and profiles call this first; files a user writes (TOML) take the current defaults
+    /// instead.
     pub fn legacy_json(setup: &mut serde_json::Value) {
         if let Some(map) = setup.as_object_mut() {
             map.entry("deviation_saturation_m")
