@@ -317,6 +317,78 @@ pub(crate) const CASES: &[Case] = &[
         needle: "dispersion-runs",
         no_output: None,
     },
+    // `validate robustness`: the levels and the base checked before any study starts.
+    Case {
+        files: &[],
+        args: &[
+            "validate",
+            "robustness",
+            "--out",
+            "{d}/rob1",
+            "--levels",
+            "gains",
+        ],
+        needle: "--levels \"gains\": neither a family",
+        no_output: Some("rob1"),
+    },
+    Case {
+        files: &[(
+            "rob2.toml",
+            "name = \"r\"\n[conditions]\nstrip_mass_scatter = 0.1\n",
+        )],
+        args: &[
+            "validate",
+            "robustness",
+            "--out",
+            "{d}/rob2",
+            "--config",
+            "{d}/rob2.toml",
+        ],
+        needle: "`conditions` must be left out",
+        no_output: Some("rob2"),
+    },
+    Case {
+        files: &[(
+            "rob3.toml",
+            "name = \"r\"\n[setup.integration]\ndt = 1e-3\n",
+        )],
+        args: &[
+            "validate",
+            "robustness",
+            "--out",
+            "{d}/rob3",
+            "--config",
+            "{d}/rob3.toml",
+        ],
+        needle: "robustness level sampling_2k",
+        no_output: Some("rob3"),
+    },
+    Case {
+        files: &[("rob4.toml", "name = \"r\"\nfolds = 1\n")],
+        args: &[
+            "validate",
+            "robustness",
+            "--out",
+            "{d}/rob4",
+            "--config",
+            "{d}/rob4.toml",
+        ],
+        needle: "folds",
+        no_output: Some("rob4"),
+    },
+    Case {
+        files: &[],
+        args: &[
+            "validate",
+            "robustness",
+            "--out",
+            "{d}/rob5",
+            "--threads",
+            "0",
+        ],
+        needle: "--threads",
+        no_output: Some("rob5"),
+    },
     // `validate strip-mass`: every setting checked before any run.
     Case {
         files: &[],

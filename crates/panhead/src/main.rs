@@ -7,8 +7,10 @@
 //! - `panhead reproduce --profile smoke`: the study end to end at smoke size (datasets,
 //!   models, figures, `report.md`, `results.json`); `--profile quick` and `paper` are
 //!   larger (docs/reproduce.md).
-//! - `panhead validate static | en50318 | stagger | strip-mass`: the catenary's Table 6, EN 50318:2018's
-//!   32 ranges, the paper's stagger trends, the strip-mass estimate; exit 1 when a check fails.
+//! - `panhead validate static | en50318 | stagger | strip-mass | robustness`: the
+//!   catenary's Table 6, EN 50318:2018's 32 ranges, the paper's stagger trends, the
+//!   strip-mass estimate, the study under a monitoring train's sensors; exit 1 when a check
+//!   fails.
 //! - `panhead simulate`: one run of the paper's line, its signals, SAWP, `Rt_stag`, arms
 //!   and Table 3 row; `panhead pantograph`: the flexible strip's properties.
 //! - `panhead dataset generate | merge | info | bench`: the paper's datasets, sharded and

@@ -1,4 +1,4 @@
-//! `panhead validate static | en50318 | stagger | strip-mass` and `panhead bench`: the
+//! `panhead validate static | en50318 | stagger | strip-mass | robustness` and `panhead bench`: the
 //! models against EN 50318 and the paper, and the solver's speed. Each prints its report's
 //! table, or its JSON with `--json`; the exit code says whether every check passed.
 
@@ -47,6 +47,14 @@ pub enum Validation {
     /// against the simulated mass: Scenario 1's runs with the strips weighed 1 ± `scatter`
     /// at each speed. Exit 0 when the RMSE is at most 5 % at every speed, 1 otherwise.
     StripMass(StripMassArgs),
+    /// Issue #30's robustness study: one perturbation of the recording at a time (sensor
+    /// noise, the recorder's rate, right/left gain errors, strip mass, braking and
+    /// accelerating, the realistic train), each level a whole `reproduce` study, every
+    /// speed's St_amp and St_ct CV RMSE and M_SA CV AUC-PR against the clean study's
+    /// (docs/robustness.md). Long: about 210 simulations and five searches per level and
+    /// speed. Resumes from OUT. Exit 0 when the realistic levels meet the targets (RMSE ≤
+    /// 1.25× clean, AUC-PR ≥ 0.9× clean at every speed), 1 otherwise.
+    Robustness(RobustnessArgs),
     /// Static validation of the catenary (paper Table 6): dropper lengths and elasticity.
     Static {
         /// Catenary configuration (TOML); defaults to the EN 50318 simple AC catenary.
@@ -87,6 +95,32 @@ pub struct StripMassArgs {
     pub json: bool,
 }
 
+/// Options of `panhead validate robustness`.
+#[derive(Debug, Args)]
+pub struct RobustnessArgs {
+    /// Output folder: a `reproduce` folder per level, `robustness.json`, `robustness.md`,
+    /// `figures/robustness_<family>.svg|png`; a rerun reuses what it holds.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Base profile (TOML, as `reproduce --config`, without `[conditions]`): the sizes,
+    /// setup and searches of every level [default: 30 / 30 / 10 runs per speed, 5 folds,
+    /// 10 models per search].
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Families (`noise`, `sampling`, `gain`, `mass`, `speed`, `realistic`) or level names
+    /// (e.g. `gain_20pc`), comma-separated; the clean level always runs [default: all].
+    #[arg(long, value_delimiter = ',')]
+    pub levels: Option<Vec<String>>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Print a JSON array of `{family, level, value, speed_kmh, st_amp_rmse_m,
+    /// st_ct_rmse_m, sa_aucpr, st_amp_ratio, st_ct_ratio, sa_ratio, pass, wall_s}`
+    /// (`pass` null outside the realistic levels).
+    #[arg(long)]
+    pub json: bool,
+}
+
 /// Runs a `panhead validate` subcommand; `Ok(false)` when a check fails.
 pub fn run(what: Validation, out: &mut Out) -> Result<bool, CliError> {
     match what {
@@ -98,6 +132,7 @@ pub fn run(what: Validation, out: &mut Out) -> Result<bool, CliError> {
             json,
         } => run_stagger(setup.as_deref(), dispersion_runs, json, out),
         Validation::StripMass(a) => run_strip_mass(a, out),
+        Validation::Robustness(a) => run_robustness(a, out),
     }
 }
 
@@ -180,6 +215,27 @@ fn run_strip_mass(a: StripMassArgs, out: &mut Out) -> Result<bool, CliError> {
     };
     out.report(a.json, &checks, &table)?;
     Ok(checks.iter().all(|c| c.pass))
+}
+
+/// `validate robustness`: the sweep of recording conditions, each level a study.
+fn run_robustness(a: RobustnessArgs, out: &mut Out) -> Result<bool, CliError> {
+    use panhead_study::robustness::{levels, select, RobustnessStudy, RobustnessTable};
+    let base = match &a.config {
+        Some(p) => read_toml::<panhead_study::reproduce::Profile>(p)?,
+        None => RobustnessStudy::base_profile(),
+    };
+    let chosen = match &a.levels {
+        Some(items) => select(items)?,
+        None => levels(),
+    };
+    let study = RobustnessStudy::new(base, chosen, a.out)?.threads(a.threads)?;
+    let rows = study.run()?;
+    let table = RobustnessTable {
+        base: &study.base,
+        rows: &rows,
+    };
+    out.report(a.json, &rows, &table)?;
+    Ok(rows.iter().all(|r| r.pass != Some(false)))
 }
 
 /// `bench`: µs per step, real-time factors and peak memory of the solver.

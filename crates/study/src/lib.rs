@@ -5,9 +5,11 @@
 //! datasets of Table 2, searches the stagger regressors (`M_St_amp`, `M_St_ct`), the
 //! faulty steady-arm classifier (`M_SA`) and the per-arm lateral model (`M_y`), scores
 //! them by CV and on Scenario 3, draws the paper's figures and writes `report.md` and
-//! `results.json`; [`infer`] applies a finished study's models to a recording. The
-//! `panhead` program is a thin shell over these two (`panhead reproduce`, `panhead
-//! infer`); the `cli` feature gives their options clap's flags.
+//! `results.json`; [`infer`] applies a finished study's models to a recording;
+//! [`robustness`] sweeps a monitoring train's recording conditions, a study per level
+//! (`panhead validate robustness`). The `panhead` program is a thin shell over these
+//! (`panhead reproduce`, `panhead infer`); the `cli` feature gives their options clap's
+//! flags.
 //!
 //! ## Conventions
 //! - SI units; speeds in km/h; positions along the line in m.
@@ -44,6 +46,7 @@ pub mod infer;
 pub mod options;
 pub mod output;
 pub mod reproduce;
+pub mod robustness;
 pub mod signal_io;
 
 pub use error::StudyError;

@@ -12,7 +12,7 @@
 
 pub(crate) mod arms;
 mod figures;
-mod plot;
+pub(crate) mod plot;
 pub mod profile;
 mod report;
 mod training;
