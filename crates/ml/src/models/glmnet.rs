@@ -19,10 +19,20 @@
 
 use crate::stack::{linear, log_loss, sigmoid};
 
-/// Convergence threshold of a fit, relative to the null deviance (glmnet's default
-/// `thresh`): a coordinate sweep ends the fit when no coefficient moved the objective by
-/// more than this share, a Newton step of the logistic fit when it gained less.
+/// Convergence threshold of a coordinate descent, relative to the null deviance: a sweep
+/// ends the fit when no coefficient moved the objective by more than this share (glmnet's
+/// `thresh`, whose default is 1e-7; a hundred times tighter here).
 pub(crate) const THRESH: f64 = 1e-9;
+
+/// The logistic fit's Newton (IRLS) steps at one `λ` end when a step lowers the penalised
+/// mean log loss by less than this share of it (glmnet's `epsnr`, on the deviance; its
+/// `0.1 +` offset becomes `0.05/n` on the mean) ...
+pub(crate) const IRLS_TOL: f64 = 1e-6;
+/// ... or after this many steps (glmnet's `mxitnr`). Tighter rules cost the search minutes
+/// on weak, collinear bases (the additive model's on Table 4's eight features: 36 steps
+/// per `λ`, many at the old cap of 100, each a Gram matrix of every row) for changes in
+/// the loss below a millionth.
+pub(crate) const IRLS_MAX: usize = 25;
 
 /// Strengths on a path: `count` values log-spaced from `λ_max` down to `λ_max·ratio`.
 pub(crate) fn lambdas(lambda_max: f64, count: usize, ratio: f64) -> Vec<f64> {
@@ -282,7 +292,8 @@ pub(crate) fn mean_log_loss(z: &[f64], p: usize, y: &[f64], b: f64, beta: &[f64]
 }
 
 /// Logistic path (labels 0/1): for each `λ`, Newton steps whose quadratic is solved by
-/// [`descend`], halving a step that does not lower the penalised loss.
+/// [`descend`] to `thresh`, halving a step that does not lower the penalised loss, until a
+/// step gains less than `irls_tol` of the loss or [`IRLS_MAX`] steps.
 pub(crate) fn logistic_path(
     z: &[f64],
     p: usize,
@@ -290,6 +301,7 @@ pub(crate) fn logistic_path(
     l1_ratio: f64,
     lambdas: &[f64],
     thresh: f64,
+    irls_tol: f64,
 ) -> Vec<PathFit> {
     let n = y.len();
     let share = (y.iter().sum::<f64>() / n as f64).clamp(1e-6, 1.0 - 1e-6);
@@ -303,7 +315,7 @@ pub(crate) fn logistic_path(
     let mut out = Vec::with_capacity(lambdas.len());
     for &lambda in lambdas {
         let mut loss = penalised(b, &beta, lambda);
-        for _ in 0..100 {
+        for _ in 0..IRLS_MAX {
             let mut w = Vec::with_capacity(n);
             let mut r = Vec::with_capacity(n);
             for (e, &t) in linear(z, p, &beta, b).into_iter().zip(y) {
@@ -348,7 +360,7 @@ pub(crate) fn logistic_path(
             };
             let gain = loss - tl;
             (b, beta, loss) = (tb, tbeta, tl);
-            if gain <= thresh * null {
+            if gain <= irls_tol * (0.05 / n as f64 + loss) {
                 break;
             }
         }
@@ -368,8 +380,13 @@ pub(crate) fn logistic_path(
 mod tests {
     use super::*;
 
+    /// Largest coefficient difference from scikit-learn of the fits as the search makes
+    /// them ([`THRESH`], [`IRLS_TOL`]).
+    const IN_USE: f64 = 1e-3;
+
     /// scikit-learn's solutions (tests/fixtures/make_glmnet_fixtures.py) at penalties
-    /// reached along a path from `λ_max` (warm starts) and in one fit from zero.
+    /// reached along a path from `λ_max` (warm starts) and in one fit from zero, converged
+    /// tightly and as in use.
     #[test]
     fn paths_match_scikit_learn() {
         let text = include_str!("../../tests/fixtures/glmnet.json");
@@ -399,12 +416,17 @@ mod tests {
             let want_b = c["intercept"].as_f64().unwrap();
             let top = lambda_max(&z, p, &y, a);
             let along = lambdas(top, 40, lam / top);
-            for grid in [along, vec![lam]] {
-                // Converged far tighter than in use, to compare the minima themselves.
+            // Converged far tighter than in use, to compare the minima themselves; then as
+            // in use (glmnet's Newton rule: one fit from zero needs its steps).
+            let runs = [(1e-16, 1e-14, 2e-6), (THRESH, IRLS_TOL, IN_USE)];
+            for ((thresh, irls_tol, bound), grid) in runs
+                .into_iter()
+                .flat_map(|r| [(r, along.clone()), (r, vec![lam])])
+            {
                 let fits = if logistic {
-                    logistic_path(&z, p, &y, a, &grid, 1e-16)
+                    logistic_path(&z, p, &y, a, &grid, thresh, irls_tol)
                 } else {
-                    gaussian_path(&z, p, &y, a, &grid, 1e-14)
+                    gaussian_path(&z, p, &y, a, &grid, thresh)
                 };
                 let last = fits.last().unwrap();
                 assert!(
@@ -415,8 +437,10 @@ mod tests {
                 for (got, want) in last.beta.iter().zip(&want_beta) {
                     diff = diff.max((got - want).abs());
                 }
-                worst = worst.max(diff);
-                assert!(diff < 2e-6, "{c}: differs by {diff:e}: {:?}", last.beta);
+                if bound < 1e-5 {
+                    worst = worst.max(diff);
+                }
+                assert!(diff < bound, "{c}: differs by {diff:e}: {:?}", last.beta);
             }
         }
         eprintln!("largest difference from scikit-learn: {worst:e}");

@@ -99,7 +99,7 @@ impl LinearFit {
         l1_ratio: f64,
     ) -> Result<Self, String> {
         use super::glmnet::{gaussian_path, lambda_max, lambdas, logistic_path, mean_log_loss};
-        use super::glmnet::{PathFit, THRESH};
+        use super::glmnet::{PathFit, IRLS_TOL, THRESH};
         let n = y.len();
         if n < 4 {
             return Err(format!("{n} rows: a regularisation path needs at least 4"));
@@ -107,7 +107,7 @@ impl LinearFit {
         let logistic = task == Task::Classification;
         let fits_on = |z: &[f64], y: &[f64], grid: &[f64]| -> Vec<PathFit> {
             if logistic {
-                logistic_path(z, cols, y, l1_ratio, grid, THRESH)
+                logistic_path(z, cols, y, l1_ratio, grid, THRESH, IRLS_TOL)
             } else {
                 gaussian_path(z, cols, y, l1_ratio, grid, THRESH)
             }
