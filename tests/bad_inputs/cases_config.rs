@@ -103,6 +103,47 @@ pub(crate) const CASES: &[Case] = &[
         no_output: Some("ds_sensor4"),
     },
     Case {
+        // The gain reference's band, refused with the scenario, before any folder.
+        files: &[(
+            "s_ref.toml",
+            "name = \"s\"\n[setup.processing.gain_reference]\nfmin = 2.0\nfmax = 1.0\n",
+        )],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/s_ref.toml",
+            "--speed",
+            "300",
+            "--count",
+            "1",
+            "--out",
+            "{d}/ds_ref1",
+        ],
+        needle: "gain_reference.fmax",
+        no_output: Some("ds_ref1"),
+    },
+    Case {
+        files: &[(
+            "s_ref2.toml",
+            "name = \"s\"\n[setup.processing.gain_reference]\nfmin = 0.01\nfmax = 1.0\n",
+        )],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/s_ref2.toml",
+            "--speed",
+            "300",
+            "--count",
+            "1",
+            "--out",
+            "{d}/ds_ref2",
+        ],
+        needle: "fmin",
+        no_output: None,
+    },
+    Case {
         files: &[(
             "s_clip.toml",
             "name = \"s\"\n[sensors]\nrange_m_s2 = 1e-6\n",

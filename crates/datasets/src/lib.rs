@@ -54,6 +54,7 @@ pub mod dispersion;
 pub mod en50318;
 mod error;
 mod files;
+pub mod gain_reference;
 pub mod line;
 pub mod mass_validation;
 pub mod output;
@@ -81,6 +82,7 @@ pub use dataset::{
 pub use diagnosis::{recording_sections, RecordingSection, SectionLayout};
 pub use dispersion::{dispersion, DispersionCase, DispersionConfig, Randomness};
 pub use error::DatasetError;
+pub use gain_reference::GainReference;
 pub use line::{Line, LineConfig};
 pub use mass_validation::{
     validate_strip_mass, MassCheck, MassTable, MassValidation, MASS_RMSE_MAX,

@@ -8,6 +8,7 @@ use panhead_wavelet::{MorletCwt, MovingWindow, Padding, ScaleBand, Windowed};
 use serde::{Deserialize, Serialize};
 
 use crate::error::DatasetError;
+use crate::gain_reference::{self, GainReference};
 use crate::recording::Recording;
 use panhead_sensor::{Acquisition, SensorModel};
 
@@ -21,6 +22,22 @@ pub struct Processing {
     pub band: ScaleBand,
     /// The distance-domain windows.
     pub window: MovingWindow,
+    /// Calibrate each strip's right/left gain ratio from its own signals in this band
+    /// before the SAWP band's windows ([`crate::gain_reference`]); off by default.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gain_reference: Option<GainReference>,
+}
+
+impl Processing {
+    /// Checks the band, the windows and the gain reference.
+    pub fn validate(&self) -> Result<(), DatasetError> {
+        self.band.validate()?;
+        self.window.validate()?;
+        if let Some(g) = &self.gain_reference {
+            g.validate()?;
+        }
+        Ok(())
+    }
 }
 
 impl Default for Processing {
@@ -28,6 +45,7 @@ impl Default for Processing {
         Self {
             band: DEFAULT_BAND,
             window: MovingWindow::default(),
+            gain_reference: None,
         }
     }
 }
@@ -117,6 +135,9 @@ pub struct StripTrace {
     /// sensors' (m/s²): the vertical motion that the span's elasticity makes periodic, which
     /// places the line's supports ([`RunWindows::heave_peak`]).
     pub heave: Vec<f64>,
+    /// The right/left gain offset divided out of the SAWP (log10 of the power ratio read
+    /// in [`Processing::gain_reference`]'s band), or `None` without one.
+    pub gain_offset: Option<f64>,
 }
 
 /// A run's processed signals: the window grid and each strip's SAWP and `Rt_stag`.
@@ -204,8 +225,8 @@ impl SensorMap {
 pub struct Processor {
     processing: Processing,
     sensors: SensorMap,
-    cwt: Option<MorletCwt>,
-    dt: f64,
+    cwt: Option<(MorletCwt, f64)>,
+    reference: Option<(MorletCwt, f64)>,
 }
 
 fn sensor<'a>(
@@ -222,13 +243,12 @@ fn sensor<'a>(
 impl Processor {
     /// Checks the settings.
     pub fn new(processing: Processing) -> Result<Self, DatasetError> {
-        processing.band.validate()?;
-        processing.window.validate()?;
+        processing.validate()?;
         Ok(Self {
             processing,
             sensors: SensorMap::default(),
             cwt: None,
-            dt: 0.0,
+            reference: None,
         })
     }
 
@@ -253,20 +273,17 @@ impl Processor {
     }
 
     fn sawp(&mut self, x: &[f64], dt: f64) -> Result<Vec<f64>, DatasetError> {
-        let stale = match &self.cwt {
-            Some(c) => c.len() != x.len() || self.dt != dt,
-            None => true,
-        };
-        if stale {
-            self.cwt = Some(MorletCwt::new(
-                x.len(),
-                dt,
-                &self.processing.band,
-                Padding::Minimal,
-            )?);
-            self.dt = dt;
+        Ok(planned(&mut self.cwt, x.len(), dt, &self.processing.band)?.sawp(x)?)
+    }
+
+    /// The per-sample SAWP of `x` in the gain reference's band, `None` without one.
+    fn reference_sawp(&mut self, x: &[f64], dt: f64) -> Result<Option<Vec<f64>>, DatasetError> {
+        match self.processing.gain_reference {
+            Some(g) => Ok(Some(
+                planned(&mut self.reference, x.len(), dt, &g.band())?.sawp(x)?,
+            )),
+            None => Ok(None),
         }
-        Ok(self.cwt.as_mut().expect("planned").sawp(x)?)
     }
 
     /// SAWP, windows over `section` (m) and `Rt_stag` of both strips of pantograph
@@ -371,6 +388,10 @@ impl Processor {
             .into_iter()
             .map(|k| self.sawp(&rec.acc[k], rec.dt))
             .collect::<Result<Vec<_>, _>>()?;
+        let reference = [0, 1, 2, 3]
+            .into_iter()
+            .map(|k| self.reference_sawp(&rec.acc[k], rec.dt))
+            .collect::<Result<Option<Vec<_>>, _>>()?;
         sections
             .iter()
             .map(|&section| {
@@ -384,8 +405,13 @@ impl Processor {
                             STRIPS[s],
                             &x[s][i0..i1],
                             [&rec.acc[2 * s][i0..i1], &rec.acc[2 * s + 1][i0..i1]],
-                            sawp[2 * s][i0..i1].to_vec(),
-                            sawp[2 * s + 1][i0..i1].to_vec(),
+                            [
+                                sawp[2 * s][i0..i1].to_vec(),
+                                sawp[2 * s + 1][i0..i1].to_vec(),
+                            ],
+                            reference
+                                .as_ref()
+                                .map(|r| [&r[2 * s][i0..i1], &r[2 * s + 1][i0..i1]]),
                             section,
                         )
                     })
@@ -405,33 +431,50 @@ impl Processor {
     ) -> Result<RunWindows, DatasetError> {
         let mut traces = Vec::with_capacity(strips.len());
         for strip in strips {
-            let sawp_right = self.sawp(strip.right, dt)?;
-            let sawp_left = self.sawp(strip.left, dt)?;
+            let sawp = [self.sawp(strip.right, dt)?, self.sawp(strip.left, dt)?];
+            let reference = [
+                self.reference_sawp(strip.right, dt)?,
+                self.reference_sawp(strip.left, dt)?,
+            ];
+            let reference = match &reference {
+                [Some(r), Some(l)] => Some([r.as_slice(), l.as_slice()]),
+                _ => None,
+            };
             traces.push(self.window_strip(
                 strip.name,
                 strip.x,
                 [strip.right, strip.left],
-                sawp_right,
-                sawp_left,
+                sawp,
+                reference,
                 section,
             )?);
         }
         Ok(on_one_grid(traces))
     }
 
-    /// One strip's trace over `section` from its per-sample SAWP at positions `x`: the
-    /// window means and `Rt_stag`, with the window grid (starts, centres); `acceleration`
-    /// holds the right and left sensors' samples, for the heave.
+    /// One strip's trace over `section` from its per-sample SAWP `[right, left]` at
+    /// positions `x`: the window means and `Rt_stag`, with the window grid (starts,
+    /// centres); `acceleration` holds the right and left sensors' samples, for the heave;
+    /// `reference` their per-sample SAWP in the gain reference's band, whose offset over
+    /// `section` is divided out first.
     fn window_strip(
         &self,
         name: &str,
         x: &[f64],
         acceleration: [&[f64]; 2],
-        sawp_right: Vec<f64>,
-        sawp_left: Vec<f64>,
+        [mut sawp_right, mut sawp_left]: [Vec<f64>; 2],
+        reference: Option<[&[f64]; 2]>,
         section: (f64, f64),
     ) -> Result<(StripTrace, Windowed), DatasetError> {
         let window = self.processing.window;
+        let gain_offset = match reference {
+            Some([r, l]) => {
+                let c = gain_reference::offset(&window, x, r, l, section)?;
+                gain_reference::balance(c, &mut sawp_right, &mut sawp_left);
+                Some(c)
+            }
+            None => None,
+        };
         let mut right = window.apply(x, &sawp_right, section.0, section.1)?;
         let left = window.apply(x, &sawp_left, section.0, section.1)?;
         let windows = StripSignals {
@@ -449,9 +492,24 @@ impl Processor {
             windows,
             rt,
             heave,
+            gain_offset,
         };
         Ok((trace, right))
     }
+}
+
+/// The plan in `slot`, made anew for a signal of `n` samples at `dt` (s) unless it is
+/// that plan already (FFT plans and buffers are reused between runs of one length).
+fn planned<'a>(
+    slot: &'a mut Option<(MorletCwt, f64)>,
+    n: usize,
+    dt: f64,
+    band: &ScaleBand,
+) -> Result<&'a mut MorletCwt, DatasetError> {
+    if !matches!(slot, Some((c, d)) if c.len() == n && *d == dt) {
+        *slot = Some((MorletCwt::new(n, dt, band, Padding::Minimal)?, dt));
+    }
+    Ok(&mut slot.as_mut().expect("planned").0)
 }
 
 /// The strips' traces on their common window grid (the same section and windows give

@@ -152,8 +152,7 @@ impl StudySetup {
     pub fn validate(&self) -> Result<(), DatasetError> {
         self.line.catenary.validate()?;
         self.integration.validate()?;
-        self.processing.band.validate()?;
-        self.processing.window.validate()?;
+        self.processing.validate()?;
         panhead_features::check_saturation(self.deviation_saturation_m)?;
         if let Some(rows) = &self.deviation_calibration {
             if rows.is_empty() {

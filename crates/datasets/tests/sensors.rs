@@ -4,7 +4,7 @@
 //! model's fields are checked when the scenario is read.
 
 use panhead_datasets::process::SENSOR_STREAM;
-use panhead_datasets::{simulate, DatasetError, Scenario, SimulationResult};
+use panhead_datasets::{simulate, DatasetError, GainReference, Scenario, SimulationResult};
 use panhead_sensor::SensorModel;
 
 fn short_sc1() -> Scenario {
@@ -14,7 +14,11 @@ fn short_sc1() -> Scenario {
 }
 
 fn run(s: &Scenario) -> SimulationResult {
-    let draw = s.draw(5, 300.0, 2, s.setup.counts().unwrap()).unwrap();
+    run_at(s, 300.0)
+}
+
+fn run_at(s: &Scenario, speed_kmh: f64) -> SimulationResult {
+    let draw = s.draw(5, speed_kmh, 2, s.setup.counts().unwrap()).unwrap();
     simulate(&s.setup, &draw, s.faulty_threshold, false).unwrap()
 }
 
@@ -48,6 +52,90 @@ fn a_gain_error_is_a_constant_rt_offset() {
                 y - x
             );
         }
+    }
+}
+
+#[test]
+fn the_gain_reference_reads_the_gain_error_and_divides_it_out() {
+    let mut clean = short_sc1();
+    clean.setup.processing.gain_reference = Some(GainReference::default());
+    let mut gained = clean.clone();
+    gained.sensors = SensorModel {
+        gain_error: 0.1,
+        ..SensorModel::default()
+    };
+    let (a, b) = (run(&clean), run(&gained));
+    let seed = gained
+        .draw(5, 300.0, 2, gained.setup.counts().unwrap())
+        .unwrap()
+        .conditions
+        .seed;
+    let mut plain = clean.clone();
+    plain.setup.processing.gain_reference = None;
+    let p = run(&plain);
+    for s in 0..2 {
+        let g = |id| gained.sensors.draw(seed, id).0.gain;
+        let (gr, gl) = (
+            g(SENSOR_STREAM + 2 * s as u64),
+            g(SENSOR_STREAM + 2 * s as u64 + 1),
+        );
+        let (ca, cb) = (
+            a.windows.strips[s].gain_offset.unwrap(),
+            b.windows.strips[s].gain_offset.unwrap(),
+        );
+        // The reference band reads the gain error exactly ...
+        assert!(
+            (cb - ca - 2.0 * (gr / gl).log10()).abs() < 1e-9,
+            "{cb} {ca}"
+        );
+        // ... so the calibrated Rt_stag does not see it, and it is the plain one less
+        // the run's own offset.
+        for ((x, y), z) in a.windows.strips[s]
+            .rt
+            .iter()
+            .zip(&b.windows.strips[s].rt)
+            .zip(&p.windows.strips[s].rt)
+        {
+            assert!((y - x).abs() < 1e-9, "strip {s}: {x} vs {y}");
+            assert!((z - ca - x).abs() < 1e-9, "strip {s}: {z} - {ca} vs {x}");
+        }
+        assert!(p.windows.strips[s].gain_offset.is_none());
+    }
+    assert_eq!(a.table3.len(), b.table3.len());
+}
+
+#[test]
+fn the_gain_reference_hardly_sees_the_wire_where_the_sawp_band_does() {
+    // The nominal line at two stagger centres (no randomness): the reference band's mean
+    // Rt_stag moves by a small fraction of the SAWP band's.
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let at = |centre: f64| {
+        let s = Scenario::from_toml_str(&format!(
+            "name = \"nominal\"\nspeed_std_kmh = 0.0\n\
+             [stagger]\nrule = \"independent\"\namplitude = [0.2, 0.2]\n\
+             centre = [{centre}, {centre}]\n\
+             [installation]\nmast_height_std = 0.0\ndropper_length_std = 0.0\n\
+             steady_arm_lateral_std_ratio = 0.0\n\
+             [installation.wear]\nmax_depth = 0.0\nrms_depth = 0.0\n\
+             [setup.line.catenary.geometry]\nspans = 6\n\
+             [setup.processing.gain_reference]\n"
+        ))
+        .unwrap();
+        let r = run_at(&s, 200.0);
+        (0..2)
+            .map(|k| {
+                let st = &r.windows.strips[k];
+                let c = st.gain_offset.unwrap();
+                (c, mean(&st.rt) + c)
+            })
+            .collect::<Vec<_>>()
+    };
+    let (left, right) = (at(-0.1), at(0.1));
+    for k in 0..2 {
+        let (dc, drt) = (right[k].0 - left[k].0, right[k].1 - left[k].1);
+        assert!(drt > 0.5, "strip {k}: the SAWP band moves by {drt}");
+        eprintln!("strip {k}: the reference moves by {dc:.4}, the SAWP band by {drt:.4}");
+        assert!(dc.abs() < 0.25 * drt, "strip {k}: {dc} against {drt}");
     }
 }
 
@@ -113,46 +201,52 @@ fn a_recording_recorded_by_the_sensors_gives_the_datasets_rows() {
     use panhead_datasets::output::signals_table;
     use panhead_datasets::{recording_sections, Line, Recording, RecordingColumns, RunConfig};
     use panhead_datasets::{simulate, SectionLayout};
-    let mut c = RunConfig::default();
+    let mut base = RunConfig::default();
     // Not a speed whose samples fall on the window edges (see tests/recording.rs).
-    c.speed_kmh = 197.0;
-    c.seed = 11;
-    c.setup.line.catenary.geometry.spans = 5;
+    base.speed_kmh = 197.0;
+    base.seed = 11;
+    base.setup.line.catenary.geometry.spans = 5;
     let sensors = SensorModel {
         noise_rms: 0.1,
         gain_error: 0.05,
         sampling_hz: Some(2000.0),
         ..SensorModel::default()
     };
-    let clean = simulate(&c.setup, &c.draw().unwrap(), c.faulty_threshold, true).unwrap();
-    let mut with = c.clone();
-    with.sensors = sensors;
-    let recorded = simulate(
-        &with.setup,
-        &with.draw().unwrap(),
-        c.faulty_threshold,
-        false,
-    )
-    .unwrap();
-    let path = std::env::temp_dir().join(format!("panhead-sensors-{}.csv", std::process::id()));
-    let table = signals_table(clean.run.as_ref().unwrap(), &clean.stagger).unwrap();
-    std::fs::write(&path, table.to_csv()).unwrap();
-    let supports = Line::new(&c.setup.line).unwrap().supports().to_vec();
-    let rec = Recording::read(&path, &RecordingColumns::default(), Some(supports)).unwrap();
-    std::fs::remove_file(&path).unwrap();
-    let degraded = rec.recorded_by(&sensors, c.seed).unwrap();
-    assert!((degraded.dt - 5e-4).abs() < 1e-12);
-    let s = recording_sections(&degraded, &c.setup, &SectionLayout::of(&c.setup.line)).unwrap();
-    let worst = s[0]
-        .table3
-        .iter()
-        .zip(&recorded.table3)
-        .map(|(a, b)| (a - b).abs() / a.abs().max(b.abs()).max(1e-300))
-        .fold(0.0, f64::max);
-    assert!(worst < 1e-9, "{worst}");
-    // And the ideal model leaves a recording as it is.
-    let same = rec.recorded_by(&SensorModel::default(), 1).unwrap();
-    assert!(same.acc == rec.acc && same.x_m == rec.x_m && same.t_s == rec.t_s);
+    // Without and with the gain reference: the infer path windows one whole-recording
+    // SAWP per section, the datasets one per run.
+    for reference in [None, Some(GainReference::default())] {
+        let mut c = base.clone();
+        c.setup.processing.gain_reference = reference;
+        let clean = simulate(&c.setup, &c.draw().unwrap(), c.faulty_threshold, true).unwrap();
+        let mut with = c.clone();
+        with.sensors = sensors;
+        let recorded = simulate(
+            &with.setup,
+            &with.draw().unwrap(),
+            c.faulty_threshold,
+            false,
+        )
+        .unwrap();
+        let path = std::env::temp_dir().join(format!("panhead-sensors-{}.csv", std::process::id()));
+        let table = signals_table(clean.run.as_ref().unwrap(), &clean.stagger).unwrap();
+        std::fs::write(&path, table.to_csv()).unwrap();
+        let supports = Line::new(&c.setup.line).unwrap().supports().to_vec();
+        let rec = Recording::read(&path, &RecordingColumns::default(), Some(supports)).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        let degraded = rec.recorded_by(&sensors, c.seed).unwrap();
+        assert!((degraded.dt - 5e-4).abs() < 1e-12);
+        let s = recording_sections(&degraded, &c.setup, &SectionLayout::of(&c.setup.line)).unwrap();
+        let worst = s[0]
+            .table3
+            .iter()
+            .zip(&recorded.table3)
+            .map(|(a, b)| (a - b).abs() / a.abs().max(b.abs()).max(1e-300))
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-9, "{worst}");
+        // And the ideal model leaves a recording as it is.
+        let same = rec.recorded_by(&SensorModel::default(), 1).unwrap();
+        assert!(same.acc == rec.acc && same.x_m == rec.x_m && same.t_s == rec.t_s);
+    }
 }
 
 #[test]

@@ -259,10 +259,13 @@ impl RobustnessStudy {
     /// The default sizes: the three speeds, 30 / 30 / 10 runs of Scenarios 1–3 per speed,
     /// 5 folds, 10 models per search, the figures' own runs cut to the minimum (about 210
     /// simulations a level at each speed); Table 4's reading fits each run's `Rt_stag`
-    /// offset (`deviation_offset`), the self-calibration a right/left gain error needs.
+    /// offset (`deviation_offset`), and each strip's right/left gain ratio is read from its
+    /// own signals and divided out (`processing.gain_reference`): the self-calibrations a
+    /// gain error needs.
     pub fn base_profile() -> Profile {
         let mut setup = StudySetup::default();
         setup.deviation_offset = true;
+        setup.processing.gain_reference = Some(panhead_datasets::GainReference::default());
         Profile {
             setup,
             name: "robustness".into(),
