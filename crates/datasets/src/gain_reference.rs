@@ -4,8 +4,8 @@
 //! every frequency, so every `Rt_stag` of the run moves by the same `2·log10(g_r/g_l)`:
 //! Table 3's level features then read a shifted stagger centre. Below the strip's rigid
 //! modes the panhead heaves on its frame as one body and both sensors see almost the same
-//! acceleration wherever the wire is (at 0.7–1.5 Hz `Rt_stag` moves by −0.3 to −0.9 per
-//! metre of centre, against +5 to +6 in the SAWP band; `docs/robustness.md`), so the mean
+//! acceleration wherever the wire is (at 0.7–1.5 Hz `Rt_stag` moves by −0.28 to −0.85 per
+//! metre of centre, against +4.8 to +6.1 in the SAWP band; `docs/robustness.md`), so the mean
 //! `Rt_stag` of that band is the gain offset itself. [`balance`] divides it out of the
 //! SAWP band's signals: the result depends on the gains only through `g_r·g_l`.
 
@@ -30,7 +30,8 @@ pub struct GainReference {
 
 impl Default for GainReference {
     /// 0.7–1.5 Hz, δj = 1/12: above the span-passing frequency at 100 km/h (0.5 Hz), well
-    /// below the heave mode, its longest period (1.5 s) inside a 14-span run at 300 km/h.
+    /// below the heave mode, its longest period (1/0.7 Hz = 1.4 s) well inside a 14-span
+    /// run at 300 km/h (9 s).
     fn default() -> Self {
         Self {
             fmin: 0.7,

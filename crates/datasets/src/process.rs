@@ -432,22 +432,21 @@ impl Processor {
         let mut traces = Vec::with_capacity(strips.len());
         for strip in strips {
             let sawp = [self.sawp(strip.right, dt)?, self.sawp(strip.left, dt)?];
-            let reference = [
-                self.reference_sawp(strip.right, dt)?,
-                self.reference_sawp(strip.left, dt)?,
-            ];
-            let reference = match &reference {
-                [Some(r), Some(l)] => Some([r.as_slice(), l.as_slice()]),
-                _ => None,
-            };
-            traces.push(self.window_strip(
-                strip.name,
-                strip.x,
-                [strip.right, strip.left],
-                sawp,
-                reference,
-                section,
-            )?);
+            let reference = self
+                .reference_sawp(strip.right, dt)?
+                .zip(self.reference_sawp(strip.left, dt)?);
+            traces.push(
+                self.window_strip(
+                    strip.name,
+                    strip.x,
+                    [strip.right, strip.left],
+                    sawp,
+                    reference
+                        .as_ref()
+                        .map(|(r, l)| [r.as_slice(), l.as_slice()]),
+                    section,
+                )?,
+            );
         }
         Ok(on_one_grid(traces))
     }

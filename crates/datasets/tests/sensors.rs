@@ -17,6 +17,31 @@ fn run(s: &Scenario) -> SimulationResult {
     run_at(s, 300.0)
 }
 
+/// `s` recorded by sensors with right/left gain errors of up to ±10 %.
+fn with_gain_error(s: &Scenario) -> Scenario {
+    let mut gained = s.clone();
+    gained.sensors = SensorModel {
+        gain_error: 0.1,
+        ..SensorModel::default()
+    };
+    gained
+}
+
+/// Each strip's true `Rt_stag` offset `2·log10(g_right/g_left)` in `gained`'s run of [`run`].
+fn true_offsets(gained: &Scenario) -> [f64; 2] {
+    let seed = gained
+        .draw(5, 300.0, 2, gained.setup.counts().unwrap())
+        .unwrap()
+        .conditions
+        .seed;
+    let g = |id| gained.sensors.draw(seed, id).0.gain;
+    [0u64, 1].map(|s| {
+        let (gr, gl) = (g(SENSOR_STREAM + 2 * s), g(SENSOR_STREAM + 2 * s + 1));
+        assert!(gr != gl);
+        2.0 * (gr / gl).log10()
+    })
+}
+
 fn run_at(s: &Scenario, speed_kmh: f64) -> SimulationResult {
     let draw = s.draw(5, speed_kmh, 2, s.setup.counts().unwrap()).unwrap();
     simulate(&s.setup, &draw, s.faulty_threshold, false).unwrap()
@@ -25,26 +50,10 @@ fn run_at(s: &Scenario, speed_kmh: f64) -> SimulationResult {
 #[test]
 fn a_gain_error_is_a_constant_rt_offset() {
     let clean = short_sc1();
-    let mut gained = clean.clone();
-    gained.sensors = SensorModel {
-        gain_error: 0.1,
-        ..SensorModel::default()
-    };
+    let gained = with_gain_error(&clean);
     let (a, b) = (run(&clean), run(&gained));
-    let seed = gained
-        .draw(5, 300.0, 2, gained.setup.counts().unwrap())
-        .unwrap()
-        .conditions
-        .seed;
     assert_eq!(a.windows.centre, b.windows.centre);
-    for s in 0..2 {
-        let g = |id| gained.sensors.draw(seed, id).0.gain;
-        let (gr, gl) = (
-            g(SENSOR_STREAM + 2 * s as u64),
-            g(SENSOR_STREAM + 2 * s as u64 + 1),
-        );
-        assert!(gr != gl);
-        let offset = 2.0 * (gr / gl).log10();
+    for (s, offset) in true_offsets(&gained).into_iter().enumerate() {
         for (x, y) in a.windows.strips[s].rt.iter().zip(&b.windows.strips[s].rt) {
             assert!(
                 (y - x - offset).abs() < 1e-9,
@@ -59,35 +68,18 @@ fn a_gain_error_is_a_constant_rt_offset() {
 fn the_gain_reference_reads_the_gain_error_and_divides_it_out() {
     let mut clean = short_sc1();
     clean.setup.processing.gain_reference = Some(GainReference::default());
-    let mut gained = clean.clone();
-    gained.sensors = SensorModel {
-        gain_error: 0.1,
-        ..SensorModel::default()
-    };
+    let gained = with_gain_error(&clean);
     let (a, b) = (run(&clean), run(&gained));
-    let seed = gained
-        .draw(5, 300.0, 2, gained.setup.counts().unwrap())
-        .unwrap()
-        .conditions
-        .seed;
     let mut plain = clean.clone();
     plain.setup.processing.gain_reference = None;
     let p = run(&plain);
-    for s in 0..2 {
-        let g = |id| gained.sensors.draw(seed, id).0.gain;
-        let (gr, gl) = (
-            g(SENSOR_STREAM + 2 * s as u64),
-            g(SENSOR_STREAM + 2 * s as u64 + 1),
-        );
+    for (s, offset) in true_offsets(&gained).into_iter().enumerate() {
         let (ca, cb) = (
             a.windows.strips[s].gain_offset.unwrap(),
             b.windows.strips[s].gain_offset.unwrap(),
         );
         // The reference band reads the gain error exactly ...
-        assert!(
-            (cb - ca - 2.0 * (gr / gl).log10()).abs() < 1e-9,
-            "{cb} {ca}"
-        );
+        assert!((cb - ca - offset).abs() < 1e-9, "{cb} {ca}");
         // ... so the calibrated Rt_stag does not see it, and it is the plain one less
         // the run's own offset.
         for ((x, y), z) in a.windows.strips[s]
@@ -101,7 +93,14 @@ fn the_gain_reference_reads_the_gain_error_and_divides_it_out() {
         }
         assert!(p.windows.strips[s].gain_offset.is_none());
     }
-    assert_eq!(a.table3.len(), b.table3.len());
+    // Table 3's Rt_stag levels (mean, std, max, min of each strip) with it.
+    for k in [4, 5, 8, 9, 22, 23, 26, 27] {
+        let (x, y) = (a.table3[k], b.table3[k]);
+        assert!(
+            (x - y).abs() <= 1e-9 * x.abs().max(1.0),
+            "feature {k}: {x} vs {y}"
+        );
+    }
 }
 
 #[test]

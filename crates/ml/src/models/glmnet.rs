@@ -29,9 +29,9 @@ pub(crate) const THRESH: f64 = 1e-9;
 /// `0.1 +` offset becomes `0.05/n` on the mean) ...
 pub(crate) const IRLS_TOL: f64 = 1e-6;
 /// ... or after this many steps (glmnet's `mxitnr`). Tighter rules cost the search minutes
-/// on weak, collinear bases (the additive model's on Table 4's eight features: 36 steps
-/// per `λ`, many at the old cap of 100, each a Gram matrix of every row) for changes in
-/// the loss below a millionth.
+/// on weak, collinear bases (the additive model's on Table 4's eight features: tens of
+/// steps per `λ`, many at the old cap of 100, each a Gram matrix of every row) for changes
+/// in the loss below a millionth (docs/ml.md).
 pub(crate) const IRLS_MAX: usize = 25;
 
 /// Strengths on a path: `count` values log-spaced from `λ_max` down to `λ_max·ratio`.
