@@ -4,7 +4,8 @@ below the rigid modes"): Scenario 1's draws (seed 3, every band named alike so a
 same runs), processed in one band at a time; Table 3's `rt_mean` of each strip fitted
 across the runs as `a + b·St_ct + c·St_amp`, and the same for the SAWP band's `rt_mean`
 less the candidate's (gain-free whatever the gains). Prints the slope b and the residual
-in mm of centre (residual sd / b).
+in mm of centre (residual sd / b), and for each candidate its share k/(s - k) of the
+calibrated mean (`setup.gain_wire_share`, the strip-mass estimate's correction).
 
 Usage: python3 scripts/analysis/gain_reference.py SPEED COUNT [BAND ...]
   BAND is a name below; the first, `sawp`, is always run. `--sensors` records every run
@@ -69,9 +70,13 @@ def main(argv):
             slope, mm = fit(t[b][f"{s}_rt_mean"], t["sawp"])
             line = f"{speed} km/h {b:6} {s:8}: slope {slope:+.2f} per m, {mm:.1f} mm"
             if b != "sawp":
+                k = slope
                 d = t["sawp"][f"{s}_rt_mean"] - t[b][f"{s}_rt_mean"]
                 slope, mm = fit(d, t["sawp"])
-                line += f"; sawp less {b}: slope {slope:+.2f}, {mm:.1f} mm"
+                # The share of the calibrated mean that this band reads of the wire,
+                # k/(s - k): setup.gain_wire_share's rho for this band as the reference.
+                line += (f"; sawp less {b}: slope {slope:+.2f}, {mm:.1f} mm; "
+                         f"share {k / slope:+.4f}")
             print(line)
 
 

@@ -144,6 +144,27 @@ pub(crate) const CASES: &[Case] = &[
         no_output: None,
     },
     Case {
+        // The share rows' speeds must increase.
+        files: &[(
+            "s_share.toml",
+            "name = \"s\"\n[setup]\ngain_wire_share = [[300.0, 0.0, 0.0], [100.0, 0.0, 0.0]]\n",
+        )],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/s_share.toml",
+            "--speed",
+            "300",
+            "--count",
+            "1",
+            "--out",
+            "{d}/ds_share",
+        ],
+        needle: "gain_wire_share[1].speed_kmh",
+        no_output: Some("ds_share"),
+    },
+    Case {
         files: &[(
             "s_clip.toml",
             "name = \"s\"\n[sensors]\nrange_m_s2 = 1e-6\n",

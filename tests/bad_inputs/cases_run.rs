@@ -433,6 +433,17 @@ pub(crate) const CASES: &[Case] = &[
         no_output: None,
     },
     Case {
+        // The gain reference's share of the wire, refused before any run.
+        files: &[(
+            "mass3.toml",
+            "[setup]\ngain_wire_share = [[200.0, -0.06, 1.5]]\n\
+             [setup.processing.gain_reference]\n",
+        )],
+        args: &["validate", "strip-mass", "--config", "{d}/mass3.toml"],
+        needle: "gain_wire_share[0].trailing",
+        no_output: None,
+    },
+    Case {
         files: &[("mass2.toml", "[sensors]\nbits = 40\n")],
         args: &["validate", "strip-mass", "--config", "{d}/mass2.toml"],
         needle: "bits",

@@ -125,6 +125,22 @@ impl RecordingSection {
     }
 }
 
+/// Each strip's sensor gain offset over a whole recording
+/// ([`StudySetup::sensor_gain_offsets`] of each section at its mean speed, averaged: every
+/// section reads the same sensors), `None` without a gain reference or without sections.
+pub fn recording_gain_offsets(
+    setup: &StudySetup,
+    sections: &[RecordingSection],
+) -> Option<[f64; 2]> {
+    let each: Option<Vec<[f64; 2]>> = sections
+        .iter()
+        .map(|s| setup.sensor_gain_offsets(&s.windows, s.mean_speed_kmh))
+        .collect();
+    let each = each.filter(|e| !e.is_empty())?;
+    let n = each.len() as f64;
+    Some([0, 1].map(|k| each.iter().map(|o| o[k]).sum::<f64>() / n))
+}
+
 /// Processes `rec` section by section as `setup`'s simulations are processed (the same
 /// SAWP band, windows, Table 3 settings and detection thresholds).
 pub fn recording_sections(

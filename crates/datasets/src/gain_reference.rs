@@ -97,6 +97,18 @@ pub fn balance(c: f64, sawp_right: &mut [f64], sawp_left: &mut [f64]) {
     sawp_left.iter_mut().for_each(|v| *v *= k);
 }
 
+/// The same for a strip's raw samples: the offset `c` stands for an amplitude ratio
+/// `g_r/g_l = 10^(c/2)`, so the right sensor's samples are divided by `10^(c/4)` and the
+/// left's multiplied by it; both then carry the gain `√(g_r·g_l)` and `a_r ± a_l` separate
+/// the strip's symmetric and antisymmetric motion again (the strip-mass estimate).
+pub fn balance_samples(c: f64, right: &[f64], left: &[f64]) -> [Vec<f64>; 2] {
+    let k = 10f64.powf(0.25 * c);
+    [
+        right.iter().map(|v| v / k).collect(),
+        left.iter().map(|v| v * k).collect(),
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -111,6 +123,22 @@ mod tests {
             assert!(((r / l).log10() - (b - 0.3)).abs() < 1e-12);
         }
         assert!((r[0] * l[0] - g0).abs() < 1e-12 && (r[2] * l[2] - gl).abs() < 1e-12);
+    }
+
+    #[test]
+    fn balanced_samples_have_the_geometric_mean_gain() {
+        let (gr, gl) = (1.1, 0.9);
+        let x = [1.0, -2.0, 0.5];
+        let (r, l): (Vec<f64>, Vec<f64>) = (
+            x.iter().map(|v| gr * v).collect(),
+            x.iter().map(|v| gl * v).collect(),
+        );
+        // The offset a gain pair gives in power: 2·log10(g_r/g_l).
+        let [r, l] = balance_samples(2.0 * (gr / gl).log10(), &r, &l);
+        let g = (gr * gl).sqrt();
+        for ((r, l), x) in r.iter().zip(&l).zip(&x) {
+            assert!((r - g * x).abs() < 1e-12 && (l - g * x).abs() < 1e-12);
+        }
     }
 
     #[test]

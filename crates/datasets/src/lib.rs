@@ -79,7 +79,7 @@ pub use dataset::{
     write_atomic, DatasetSpec, DetectionStats, FolderInfo, GenerateOptions, Manifest, RunRecord,
     Shard, SpeedBench, StudyBench,
 };
-pub use diagnosis::{recording_sections, RecordingSection, SectionLayout};
+pub use diagnosis::{recording_gain_offsets, recording_sections, RecordingSection, SectionLayout};
 pub use dispersion::{dispersion, DispersionCase, DispersionConfig, Randomness};
 pub use error::DatasetError;
 pub use gain_reference::GainReference;
@@ -97,12 +97,15 @@ pub use scenario::{
     simulation_seed, Conditions, RecordingConditions, Scenario, SimulationDraw, SpeedVariation,
     StaggerDraw,
 };
+pub use setup::DEFAULT_WIRE_SHARE;
 pub use simulation::{
     detect_arms, simulate, simulate_installed, table3_names, table3_of, table4_feature_names,
     table4_rows, ArmTruth, Detection, RunConfig, SimulationResult, StudyLine, StudySetup,
     DEFAULT_SATURATION,
 };
-pub use strip_mass::{estimate_strip_mass, StripMass, StripMassEstimate};
+pub use strip_mass::{
+    estimate_strip_mass, estimate_strip_mass_balanced, StripMass, StripMassEstimate,
+};
 pub use trends::{
     known_disagreement, measure, speed_sweep, validate_stagger, StaggerReport, StaggerTable,
     StaggerValidation, TraceMeasures, TrendCheck, TrendSeries,

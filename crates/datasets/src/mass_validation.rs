@@ -1,7 +1,9 @@
 //! The strip-mass estimate ([`crate::strip_mass`]) against the simulated mass:
 //! Scenario 1's runs (stagger, installation randomness and speed scatter as the paper
 //! draws them) with each run's strips weighed `1 + s·U(−1, 1)`, recorded by the chosen
-//! sensors, at each speed; `panhead validate strip-mass`.
+//! sensors, at each speed; `panhead validate strip-mass`. With a gain reference in the
+//! processing (`[setup.processing.gain_reference]`) each strip's sensors are balanced by
+//! its offset before the spectra.
 
 use panhead_ocl_model::validation::verdict;
 use panhead_pantograph::FlexiblePantograph;
@@ -13,7 +15,7 @@ use crate::error::{check, DatasetError};
 use crate::process::Processor;
 use crate::scenario::Scenario;
 use crate::simulation::StudySetup;
-use crate::strip_mass::estimate_strip_mass;
+use crate::strip_mass::estimate_strip_mass_balanced;
 
 /// The largest relative RMSE of the run's factor that passes (the 5 %).
 pub const MASS_RMSE_MAX: f64 = 0.05;
@@ -173,13 +175,16 @@ pub fn validate_strip_mass(
                 let out = result.run.as_ref().expect("kept run");
                 let (dt, strips) =
                     processor.recorded_strips(out, 0, &draw.sensors, draw.conditions.seed)?;
-                let e = estimate_strip_mass(
+                let e = estimate_strip_mass_balanced(
                     &pantograph,
                     [
                         (&strips[0].right, &strips[0].left),
                         (&strips[1].right, &strips[1].left),
                     ],
                     dt,
+                    config
+                        .setup
+                        .sensor_gain_offsets(&result.windows, draw.conditions.speed_kmh),
                 )?;
                 progress(
                     done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,

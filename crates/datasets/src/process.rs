@@ -160,6 +160,15 @@ impl RunWindows {
         panhead_features::span_phase(&strip.heave, *self.centre.first()?, spacing, span)
     }
 
+    /// The two strips' gain offsets ([`StripTrace::gain_offset`], in [`STRIPS`] order),
+    /// when the processing read them.
+    pub fn gain_offsets(&self) -> Option<[f64; 2]> {
+        match self.strips.as_slice() {
+            [a, b] => a.gain_offset.zip(b.gain_offset).map(|(a, b)| [a, b]),
+            _ => None,
+        }
+    }
+
     /// The strip named `name`.
     pub fn strip(&self, name: &str) -> Option<&StripTrace> {
         self.strips.iter().find(|s| s.windows.name == name)

@@ -68,6 +68,31 @@ pub struct StudySetup {
     /// extrema.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub detection_heave_lag: Option<Vec<[f64; 2]>>,
+    /// How much of the wire a gain reference's offset reads, for the strip-mass estimate:
+    /// rows `[speed_kmh, ρ leading, ρ trailing]`, speeds increasing, interpolated linearly
+    /// in the run's (or section's) speed and held at the ends. The reference band sees the
+    /// wire a little (offset `c = G + k·centre` for sensors' gain offset `G`, while the
+    /// calibrated run-mean `Rt_stag` is `m = (s − k)·centre`), so `G = c − ρ·m` with
+    /// `ρ = k/(s − k)` ([`StudySetup::sensor_gain_offsets`]). Used only with
+    /// `processing.gain_reference`; an empty list reads `G = c`. Default
+    /// [`DEFAULT_WIRE_SHARE`]; left out of files at its default.
+    #[serde(skip_serializing_if = "is_default_wire_share")]
+    pub gain_wire_share: Vec<[f64; 3]>,
+}
+
+/// The default `gain_wire_share`: `ρ = k/(s − k)` of each strip from the slopes per metre
+/// of centre of Table 3's `rt_mean` in the gain reference's default band (`k`) and in the
+/// default SAWP band (`s`), fitted across Scenario 1's runs on the default line and
+/// pantograph (`python3 scripts/analysis/gain_reference.py SPEED 16 ref`, seed 3;
+/// `docs/robustness.md`). A property of the line and pantograph, not of any dataset.
+pub const DEFAULT_WIRE_SHARE: [[f64; 3]; 3] = [
+    [100.0, -0.0582, -0.0694],
+    [200.0, -0.0556, -0.0578],
+    [300.0, -0.1438, -0.1190],
+];
+
+fn is_default_wire_share(rows: &[[f64; 3]]) -> bool {
+    rows == DEFAULT_WIRE_SHARE
 }
 
 /// The default `deviation_saturation_m`: `y₀` of `rt = g·artanh(y/y₀)` fitted (least
@@ -116,6 +141,7 @@ impl Default for StudySetup {
             deviation_offset: false,
             deviation_calibration: None,
             detection_heave_lag: Some(DEFAULT_HEAVE_LAG.to_vec()),
+            gain_wire_share: DEFAULT_WIRE_SHARE.to_vec(),
         }
     }
 }
@@ -182,6 +208,13 @@ impl StudySetup {
                 check(&field, r[1], (0.0..span).contains(&r[1]), &allowed)?;
             }
         }
+        check_speed_rows("setup.gain_wire_share", &self.gain_wire_share)?;
+        for (i, r) in self.gain_wire_share.iter().enumerate() {
+            for (k, v) in ["leading", "trailing"].iter().zip(&r[1..]) {
+                let field = format!("setup.gain_wire_share[{i}].{k}");
+                check(&field, *v, v.abs() < 1.0, "from -1 to 1, exclusive")?;
+            }
+        }
         for (field, v) in [
             ("setup.extremum_prominence", self.extremum_prominence),
             ("setup.detection_prominence", self.detection_prominence),
@@ -190,6 +223,19 @@ impl StudySetup {
             check(field, v, v >= 0.0, "finite and ≥ 0")?;
         }
         Ok(())
+    }
+
+    /// Each strip's sensor gain offset `G = 2·log10(g_r/g_l)` (leading first) in `windows`,
+    /// processed at `speed_kmh`: the gain reference's offset less
+    /// [`StudySetup::gain_wire_share`]'s share of the strip's calibrated run-mean
+    /// `Rt_stag`; `None` without a gain reference.
+    pub fn sensor_gain_offsets(&self, windows: &RunWindows, speed_kmh: f64) -> Option<[f64; 2]> {
+        let c = windows.gain_offsets()?;
+        let rho = at_speed(&self.gain_wire_share, speed_kmh).map_or([0.0; 2], |r| [r[1], r[2]]);
+        Some([0, 1].map(|s| {
+            let rt = &windows.strips[s].rt;
+            c[s] - rho[s] * rt.iter().sum::<f64>() / rt.len().max(1) as f64
+        }))
     }
 
     /// `deviation_calibration` at `speed_kmh`: `[[y₀, g] leading, [y₀, g] trailing]`,

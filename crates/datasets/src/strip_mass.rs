@@ -17,6 +17,7 @@ use panhead_wavelet::welch;
 use serde::{Deserialize, Serialize};
 
 use crate::error::DatasetError;
+use crate::gain_reference::balance_samples;
 
 /// Length of the Welch segments (s), rounded up to a power of two of samples: about
 /// 1 Hz bins, refined between bins by a parabola through the log ratio.
@@ -214,6 +215,25 @@ pub fn estimate_strip_mass(
         trailing,
         factor: 0.5 * (leading.factor + trailing.factor),
     })
+}
+
+/// [`estimate_strip_mass`] with each strip's right/left gain offset (the gain reference's,
+/// [`crate::gain_reference::offset`], leading strip first) divided out of its samples
+/// first ([`balance_samples`]); `None` reads the samples as they are. Unmatched gains
+/// leak `(g_r − g_l)/(g_r + g_l)` of the symmetric motion into `a_r − a_l`, which fills in
+/// the ratio's peak.
+pub fn estimate_strip_mass_balanced(
+    pantograph: &FlexiblePantograph,
+    strips: [(&[f64], &[f64]); 2],
+    dt: f64,
+    offsets: Option<[f64; 2]>,
+) -> Result<StripMassEstimate, DatasetError> {
+    let Some(offsets) = offsets else {
+        return estimate_strip_mass(pantograph, strips, dt);
+    };
+    let [[lr, ll], [tr, tl]] =
+        [0, 1].map(|s| balance_samples(offsets[s], strips[s].0, strips[s].1));
+    estimate_strip_mass(pantograph, [(&lr, &ll), (&tr, &tl)], dt)
 }
 
 fn invalid(field: &str, value: f64, allowed: &str) -> DatasetError {

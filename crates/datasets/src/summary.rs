@@ -10,7 +10,7 @@ use crate::error::DatasetError;
 use crate::process::Processor;
 use crate::scenario::SimulationDraw;
 use crate::simulation::{table3_names, ArmTruth, Detection, SimulationResult, StudySetup};
-use crate::strip_mass::{estimate_strip_mass, StripMassEstimate};
+use crate::strip_mass::{estimate_strip_mass_balanced, StripMassEstimate};
 
 /// One run summed up (fields in the file's order, alphabetical).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -51,13 +51,14 @@ pub fn run_summary(
     let c = &draw.conditions;
     let (dt, strips) =
         Processor::new(setup.processing)?.recorded_strips(run, 0, &draw.sensors, c.seed)?;
-    let mass = estimate_strip_mass(
+    let mass = estimate_strip_mass_balanced(
         &FlexiblePantograph::new(&setup.pantograph)?,
         [
             (&strips[0].right, &strips[0].left),
             (&strips[1].right, &strips[1].left),
         ],
         dt,
+        setup.sensor_gain_offsets(&result.windows, c.speed_kmh),
     );
     Ok(RunSummary {
         detected: result.detected.clone(),

@@ -4,7 +4,9 @@
 //! model's fields are checked when the scenario is read.
 
 use panhead_datasets::process::SENSOR_STREAM;
-use panhead_datasets::{simulate, DatasetError, GainReference, Scenario, SimulationResult};
+use panhead_datasets::{
+    simulate, DatasetError, GainReference, Scenario, SimulationResult, DEFAULT_WIRE_SHARE,
+};
 use panhead_sensor::SensorModel;
 
 fn short_sc1() -> Scenario {
@@ -135,6 +137,15 @@ fn the_gain_reference_hardly_sees_the_wire_where_the_sawp_band_does() {
         assert!(drt > 0.5, "strip {k}: the SAWP band moves by {drt}");
         eprintln!("strip {k}: the reference moves by {dc:.4}, the SAWP band by {drt:.4}");
         assert!(dc.abs() < 0.25 * drt, "strip {k}: {dc} against {drt}");
+        // The share of the calibrated mean that the offset reads of the wire, against the
+        // default fitted on Scenario 1's runs (the strip-mass estimate's correction).
+        let rho = dc / (drt - dc);
+        let default = DEFAULT_WIRE_SHARE[1][1 + k];
+        eprintln!("strip {k}: share {rho:.4}, default {default:.4}");
+        assert!(
+            (rho - default).abs() < 0.03,
+            "strip {k}: {rho} against {default}"
+        );
     }
 }
 

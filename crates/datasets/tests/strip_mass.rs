@@ -3,8 +3,10 @@
 //! simulated strips of known mass are weighed, and bad signals are refused.
 
 use panhead_datasets::strip_mass::{estimate_strip_mass, symmetric_peak_hz};
-use panhead_datasets::{simulate, DatasetError, Scenario};
+use panhead_datasets::summary::run_summary;
+use panhead_datasets::{simulate, DatasetError, GainReference, Scenario};
 use panhead_pantograph::FlexiblePantograph;
+use panhead_sensor::SensorModel;
 use rand::{Rng, SeedableRng};
 
 const DT: f64 = 0.25e-3;
@@ -104,6 +106,40 @@ fn simulated_strips_of_known_mass_are_weighed_within_5_percent() {
         assert!((e.leading.mass_kg - e.leading.factor * e.nominal_kg).abs() < 1e-12);
         assert!((e.reference_hz - pantograph.strip().modes[0].frequency_hz).abs() < 1e-12);
     }
+}
+
+#[test]
+fn sensors_balanced_by_the_gain_reference_weigh_the_strip_whatever_their_gains() {
+    // Scenario 1 at 200 km/h on 6 spans, strips 10 % heavy, weighed as `simulate`'s
+    // summary weighs them, by ideal sensors and by sensors with ±10 % gain errors.
+    let mut ideal = Scenario::preset("sc1").unwrap();
+    ideal.setup.line.catenary.geometry.spans = 6;
+    ideal.setup.processing.gain_reference = Some(GainReference::default());
+    let mut gained = ideal.clone();
+    gained.sensors = SensorModel {
+        gain_error: 0.1,
+        ..SensorModel::default()
+    };
+    let factor = 1.1;
+    let weigh = |s: &Scenario| {
+        let mut draw = s.draw(3, 200.0, 1, s.setup.counts().unwrap()).unwrap();
+        draw.conditions.strip_mass_factor = factor;
+        let r = simulate(&s.setup, &draw, s.faulty_threshold, true).unwrap();
+        let summary = run_summary(&s.setup, &draw, &r).unwrap();
+        summary.strip_mass.unwrap().factor
+    };
+    let without = |s: &Scenario| {
+        let mut s = s.clone();
+        s.setup.processing.gain_reference = None;
+        weigh(&s)
+    };
+    let (a, b) = (weigh(&ideal), weigh(&gained));
+    // Balanced, both sensors carry √(g_r·g_l), which the power ratio does not see.
+    assert!((a - b).abs() < 1e-9, "ideal {a}, gained {b}");
+    assert!((a / factor - 1.0).abs() < 0.05, "weighed {a} for {factor}");
+    // Unbalanced, the gain error leaks the symmetric motion into the difference.
+    let (pa, pb) = (without(&ideal), without(&gained));
+    assert!((pa - pb).abs() > 1e-3, "ideal {pa}, gained {pb}");
 }
 
 #[test]

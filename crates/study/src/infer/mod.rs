@@ -7,14 +7,17 @@
 //! `M_St_ct` estimate the stagger, with their CV RMSE as uncertainty; the detected steady
 //! arms' Table 4 rows, built with those estimates, go to `M_SA`, whose probability is
 //! compared with the F1 and F2 thresholds of its Scenario 2 CV. Each strip's mass comes
-//! from its first bending mode over the whole recording (`strip_mass`).
+//! from its first bending mode over the whole recording (`strip_mass`), its sensors
+//! balanced first by the sections' mean gain offset when the profile has a gain reference.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use panhead_datasets::diagnosis::{recording_sections, RecordingSection, SectionLayout};
+use panhead_datasets::diagnosis::{
+    recording_gain_offsets, recording_sections, RecordingSection, SectionLayout,
+};
 use panhead_datasets::{
-    estimate_strip_mass, table3_names, table4_feature_names, DatasetError, Recording,
+    estimate_strip_mass_balanced, table3_names, table4_feature_names, DatasetError, Recording,
     RecordingColumns, StripMassEstimate,
 };
 use panhead_features::Extremum;
@@ -181,7 +184,8 @@ pub fn diagnose(
         .map_err(DatasetError::from)
         .and_then(|p| {
             let [lr, ll, tr, tl] = &rec.acc;
-            estimate_strip_mass(&p, [(lr, ll), (tr, tl)], rec.dt)
+            let offsets = recording_gain_offsets(setup, &sections);
+            estimate_strip_mass_balanced(&p, [(lr, ll), (tr, tl)], rec.dt, offsets)
         }) {
         Ok(m) => out.strip_mass = Some(m),
         Err(e) => out.strip_mass_error = Some(e.to_string()),
