@@ -3,12 +3,14 @@
 //! its leading strip's `Rt_stag`, and their Table 4 rows once the stagger is estimated.
 
 use panhead_features::{Extremum, SteadyArm};
+use panhead_pantograph::FlexiblePantograph;
 
 use crate::error::DatasetError;
 use crate::line::LineConfig;
 use crate::process::{Processor, RunWindows};
 use crate::recording::Recording;
 use crate::simulation::{detect_arms, table3_of, table4_rows, StudySetup};
+use crate::strip_mass::{estimate_strip_mass_balanced, StripMassEstimate};
 
 /// How much sooner than the lead-in a section aligned to a support may start (m).
 pub const ALIGN_SLACK_M: f64 = 1.0;
@@ -86,7 +88,7 @@ pub struct RecordingSection {
     pub mean_speed_kmh: f64,
     /// The processed windows.
     pub windows: RunWindows,
-    /// Table 3's 36 features.
+    /// Table 3's features, in [`crate::table3_names_of`] the setup's order.
     pub table3: Vec<f64>,
     /// The steady arms detected on the leading strip.
     pub arms: Vec<SteadyArm>,
@@ -171,7 +173,7 @@ pub fn recording_sections(
     }
     let mut processor = Processor::new(setup.processing)?;
     let windows = processor.process_recording(rec, spacing, &ranges)?;
-    ranges
+    let mut sections = ranges
         .into_iter()
         .zip(windows)
         .map(|(range, windows)| {
@@ -196,7 +198,37 @@ pub fn recording_sections(
                 fixed: setup.deviation_fixed(mean_speed_kmh),
             })
         })
-        .collect()
+        .collect::<Result<Vec<_>, DatasetError>>()?;
+    if setup.table3_strip_mass {
+        // The strips weigh the same all along: the whole recording's estimate for every
+        // section, as `infer` reports it.
+        let mass = recording_strip_mass(rec, setup, &sections).map_err(|e| {
+            DatasetError::StripMass(format!(
+                "the setup's Table 3 reads the strip mass (table3_strip_mass), and this \
+                 recording gives none: {e}"
+            ))
+        })?;
+        for s in &mut sections {
+            s.table3.push(mass.factor);
+        }
+    }
+    Ok(sections)
+}
+
+/// Both strips' masses over the whole recording `rec`, its sensors balanced by
+/// [`recording_gain_offsets`] of its `sections` when `setup` has a gain reference.
+pub fn recording_strip_mass(
+    rec: &Recording,
+    setup: &StudySetup,
+    sections: &[RecordingSection],
+) -> Result<StripMassEstimate, DatasetError> {
+    let [lr, ll, tr, tl] = &rec.acc;
+    estimate_strip_mass_balanced(
+        &FlexiblePantograph::new(&setup.pantograph)?,
+        [(lr, ll), (tr, tl)],
+        rec.dt,
+        recording_gain_offsets(setup, sections),
+    )
 }
 
 #[cfg(test)]

@@ -99,9 +99,9 @@ pub use scenario::{
 };
 pub use setup::DEFAULT_WIRE_SHARE;
 pub use simulation::{
-    detect_arms, simulate, simulate_installed, table3_names, table3_of, table4_feature_names,
-    table4_rows, ArmTruth, Detection, RunConfig, SimulationResult, StudyLine, StudySetup,
-    DEFAULT_SATURATION,
+    detect_arms, simulate, simulate_installed, table3_names, table3_names_of, table3_of,
+    table4_feature_names, table4_rows, ArmTruth, Detection, RunConfig, SimulationResult, StudyLine,
+    StudySetup, DEFAULT_SATURATION, STRIP_MASS_COLUMN,
 };
 pub use strip_mass::{
     estimate_strip_mass, estimate_strip_mass_balanced, StripMass, StripMassEstimate,

@@ -78,6 +78,14 @@ pub struct StudySetup {
     /// [`DEFAULT_WIRE_SHARE`]; left out of files at its default.
     #[serde(skip_serializing_if = "is_default_wire_share")]
     pub gain_wire_share: Vec<[f64; 3]>,
+    /// Table 3 gains a 37th column, `strip_mass`: the run's strip-mass factor (the mean
+    /// of its two strips') estimated from its own recorded accelerations
+    /// ([`crate::strip_mass::recorded_strip_mass`]), so that the stagger models can read
+    /// how heavy or worn strips scale `Rt_stag`. `infer` gives every section the
+    /// recording's estimate. Default `false` (the paper's 36 columns); left out of files
+    /// when `false`.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub table3_strip_mass: bool,
 }
 
 /// The default `gain_wire_share`: `ρ = k/(s − k)` of each strip from the slopes per metre
@@ -142,6 +150,7 @@ impl Default for StudySetup {
             deviation_calibration: None,
             detection_heave_lag: Some(DEFAULT_HEAVE_LAG.to_vec()),
             gain_wire_share: DEFAULT_WIRE_SHARE.to_vec(),
+            table3_strip_mass: false,
         }
     }
 }

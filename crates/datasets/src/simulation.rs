@@ -18,6 +18,7 @@ use crate::process::{Processor, RunWindows};
 pub use crate::run_config::RunConfig;
 use crate::scenario::SimulationDraw;
 pub use crate::setup::{StudySetup, DEFAULT_SATURATION};
+use crate::strip_mass::recorded_strip_mass;
 
 /// A steady arm as installed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -52,7 +53,7 @@ pub struct SimulationResult {
     pub arms: Vec<ArmTruth>,
     /// The detections on the leading strip's `Rt_stag`.
     pub detected: Vec<Detection>,
-    /// Table 3's 36 features, in [`table3_names`] order.
+    /// Table 3's features, in [`table3_names_of`] order (36, or 37 with the strip mass).
     pub table3: Vec<f64>,
     /// One Table 4 row per matched detection: (arm index, 8 features, faulty).
     pub table4: Vec<(usize, Vec<f64>, bool)>,
@@ -75,6 +76,19 @@ pub fn table3_names() -> Vec<String> {
         .iter()
         .flat_map(|s| panhead_features::strip_feature_names(s))
         .collect()
+}
+
+/// The name of Table 3's optional strip-mass column ([`StudySetup::table3_strip_mass`]).
+pub const STRIP_MASS_COLUMN: &str = "strip_mass";
+
+/// The Table 3 columns that `setup` makes: [`table3_names`], then [`STRIP_MASS_COLUMN`]
+/// with [`StudySetup::table3_strip_mass`].
+pub fn table3_names_of(setup: &StudySetup) -> Vec<String> {
+    let mut names = table3_names();
+    if setup.table3_strip_mass {
+        names.push(STRIP_MASS_COLUMN.into());
+    }
+    names
 }
 
 /// Table 4's column names: the paper's 8, then the nominal-geometry extension
@@ -346,7 +360,12 @@ pub(crate) fn process(
         &run.draw.sensors,
         c.seed,
     )?;
-    let features = table3_of(&windows, setup)?;
+    let mut features = table3_of(&windows, setup)?;
+    if setup.table3_strip_mass {
+        let recorder = (&run.draw.sensors, c.seed);
+        let mass = recorded_strip_mass(setup, &out, c.speed_kmh, recorder, &windows)?;
+        features.push(mass.factor);
+    }
     let (from, to) = (windows.centre[0], windows.centre[windows.centre.len() - 1]);
     let supports: Vec<usize> = (1..line.supports().len() - 1)
         .filter(|&i| line.supports()[i] > from && line.supports()[i] < to)

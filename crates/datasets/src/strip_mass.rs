@@ -12,12 +12,16 @@
 //! calibration on simulated data. Measured by `panhead validate strip-mass`
 //! (`docs/robustness.md`).
 
+use panhead_interaction_solver::RunOutput;
 use panhead_pantograph::FlexiblePantograph;
+use panhead_sensor::SensorModel;
 use panhead_wavelet::welch;
 use serde::{Deserialize, Serialize};
 
 use crate::error::DatasetError;
 use crate::gain_reference::balance_samples;
+use crate::process::{Processor, RunWindows};
+use crate::setup::StudySetup;
 
 /// Length of the Welch segments (s), rounded up to a power of two of samples: about
 /// 1 Hz bins, refined between bins by a parabola through the log ratio.
@@ -234,6 +238,30 @@ pub fn estimate_strip_mass_balanced(
     let [[lr, ll], [tr, tl]] =
         [0, 1].map(|s| balance_samples(offsets[s], strips[s].0, strips[s].1));
     estimate_strip_mass(pantograph, [(&lr, &ll), (&tr, &tl)], dt)
+}
+
+/// Both strips' masses in a simulated run `out` at `speed_kmh`, as its `sensors` record
+/// them under `seed` ([`Processor::recorded_strips`]), balanced by the run's sensor gain
+/// offsets ([`StudySetup::sensor_gain_offsets`] of its processed `windows`) when `setup`
+/// has a gain reference: what `simulate`'s summary reports and Table 3's `strip_mass`
+/// column holds.
+pub fn recorded_strip_mass(
+    setup: &StudySetup,
+    out: &RunOutput,
+    speed_kmh: f64,
+    (sensors, seed): (&SensorModel, u64),
+    windows: &RunWindows,
+) -> Result<StripMassEstimate, DatasetError> {
+    let (dt, strips) = Processor::new(setup.processing)?.recorded_strips(out, 0, sensors, seed)?;
+    estimate_strip_mass_balanced(
+        &FlexiblePantograph::new(&setup.pantograph)?,
+        [
+            (&strips[0].right, &strips[0].left),
+            (&strips[1].right, &strips[1].left),
+        ],
+        dt,
+        setup.sensor_gain_offsets(windows, speed_kmh),
+    )
 }
 
 fn invalid(field: &str, value: f64, allowed: &str) -> DatasetError {

@@ -3,21 +3,19 @@
 
 use std::collections::BTreeMap;
 
-use panhead_pantograph::FlexiblePantograph;
 use serde::Serialize;
 
 use crate::error::DatasetError;
-use crate::process::Processor;
 use crate::scenario::SimulationDraw;
-use crate::simulation::{table3_names, ArmTruth, Detection, SimulationResult, StudySetup};
-use crate::strip_mass::{estimate_strip_mass_balanced, StripMassEstimate};
+use crate::simulation::{table3_names_of, ArmTruth, Detection, SimulationResult, StudySetup};
+use crate::strip_mass::{recorded_strip_mass, StripMassEstimate};
 
 /// One run summed up (fields in the file's order, alphabetical).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunSummary {
     /// The detections on the leading strip's `Rt_stag`.
     pub detected: Vec<Detection>,
-    /// Table 3's 36 features by name.
+    /// Table 3's features by name (with the setup's `strip_mass` column when on).
     pub features: BTreeMap<String, f64>,
     /// The simulation's seed.
     pub seed: u64,
@@ -49,20 +47,16 @@ pub fn run_summary(
         DatasetError::StripMass("the run's raw traces were not kept (keep_run)".into())
     })?;
     let c = &draw.conditions;
-    let (dt, strips) =
-        Processor::new(setup.processing)?.recorded_strips(run, 0, &draw.sensors, c.seed)?;
-    let mass = estimate_strip_mass_balanced(
-        &FlexiblePantograph::new(&setup.pantograph)?,
-        [
-            (&strips[0].right, &strips[0].left),
-            (&strips[1].right, &strips[1].left),
-        ],
-        dt,
-        setup.sensor_gain_offsets(&result.windows, c.speed_kmh),
+    let mass = recorded_strip_mass(
+        setup,
+        run,
+        c.speed_kmh,
+        (&draw.sensors, c.seed),
+        &result.windows,
     );
     Ok(RunSummary {
         detected: result.detected.clone(),
-        features: table3_names()
+        features: table3_names_of(setup)
             .into_iter()
             .zip(result.table3.iter().copied())
             .collect(),

@@ -7,8 +7,10 @@ use std::path::PathBuf;
 use panhead_datasets::diagnosis::{recording_sections, SectionLayout};
 use panhead_datasets::output::signals_table;
 use panhead_datasets::recording::{sidecar_path, RecordingMeta};
+use panhead_datasets::summary::run_summary;
 use panhead_datasets::{
-    simulate, table3_names, Line, Recording, RecordingColumns, RunConfig, SimulationResult,
+    simulate, table3_names, table3_names_of, Line, Recording, RecordingColumns, RunConfig,
+    SimulationResult, STRIP_MASS_COLUMN,
 };
 use panhead_interaction_solver::SpeedProfile;
 
@@ -117,6 +119,51 @@ fn a_simulated_run_as_a_recording_gives_its_features() {
     for (name, (a, b)) in table3_names().iter().zip(s[0].table3.iter().zip(&r.table3)) {
         assert!(rel(*a, *b) < 5e-3, "{name}: {a} vs {b}");
     }
+}
+
+#[test]
+fn the_strip_mass_column_is_the_runs_estimate_in_the_datasets_and_the_recording() {
+    let plain = config(None);
+    let mut c = plain.clone();
+    c.setup.table3_strip_mass = true;
+    let (r0, r) = (run(&plain), run(&c));
+    assert_eq!(table3_names_of(&c.setup).len(), 37);
+    assert_eq!(table3_names_of(&c.setup)[36], STRIP_MASS_COLUMN);
+    assert_eq!(r.table3.len(), 37);
+    // The paper's 36 as without the column, then the summary's estimate.
+    assert_eq!(r.table3[..36], r0.table3[..]);
+    let summary = run_summary(&c.setup, &c.draw().unwrap(), &r).unwrap();
+    assert_eq!(r.table3[36], summary.strip_mass.unwrap().factor);
+    assert_eq!(summary.features[STRIP_MASS_COLUMN], r.table3[36]);
+    assert!((r.table3[36] - 1.0).abs() < 0.05, "{}", r.table3[36]);
+    // A recording of the run gives its sections the same column.
+    let path = write_recording(&r, "mass.csv");
+    let supports = Line::new(&c.setup.line).unwrap().supports().to_vec();
+    let rec = Recording::read(&path, &RecordingColumns::default(), Some(supports)).unwrap();
+    let s = recording_sections(&rec, &c.setup, &SectionLayout::of(&c.setup.line)).unwrap();
+    assert_eq!(s[0].table3.len(), 37);
+    let worst = s[0]
+        .table3
+        .iter()
+        .zip(&r.table3)
+        .map(|(a, b)| rel(*a, *b))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-9, "{worst}");
+    // Too short to weigh the strips: with the column on, the recording is refused.
+    let short = Recording {
+        acc: rec.acc.clone().map(|a| a[..a.len() / 3].to_vec()),
+        t_s: rec.t_s[..rec.len() / 3].to_vec(),
+        x_m: rec.x_m[..rec.len() / 3].to_vec(),
+        ..rec.clone()
+    };
+    let mut one_span = c.setup.clone();
+    one_span.line.catenary.geometry.spans = 2;
+    let e = recording_sections(&short, &one_span, &SectionLayout::of(&one_span.line))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("table3_strip_mass"), "{e}");
+    one_span.table3_strip_mass = false;
+    assert!(recording_sections(&short, &one_span, &SectionLayout::of(&one_span.line)).is_ok());
 }
 
 #[test]

@@ -10,7 +10,7 @@ use std::time::Duration;
 
 use panhead_datasets::output::{signals_table, windows_table};
 use panhead_datasets::{
-    generate_until, simulate as simulate_run, table3_names, table4_feature_names, DatasetSpec,
+    generate_until, simulate as simulate_run, table3_names_of, table4_feature_names, DatasetSpec,
     GenerateOptions, RunConfig, Scenario,
 };
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
@@ -210,6 +210,7 @@ pub fn simulate<'py>(
         }
     };
     let conditions = draw.conditions.clone();
+    let table3_names = table3_names_of(&setup);
     let r = on_worker(
         py,
         move || simulate_run(&setup, &draw, threshold, keep_signals),
@@ -229,7 +230,7 @@ pub fn simulate<'py>(
         .cast_into()?;
     // Tables in the study's column order (a JSON map would sort them).
     let table3 = PyDict::new(py);
-    for (name, v) in table3_names().into_iter().zip(&r.table3) {
+    for (name, v) in table3_names.into_iter().zip(&r.table3) {
         table3.set_item(name, v)?;
     }
     out.set_item("table3", table3)?;

@@ -70,11 +70,12 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> Result<Manifest, DatasetError> {
             count: spec.count,
         });
     }
+    let schema = Schema::new(&spec.scenario.setup);
     let mut manifest = Manifest {
         panhead_version: version,
         spec,
         shard: None,
-        schema: Schema::new(),
+        schema,
         complete: false,
         statistics: None,
     };

@@ -96,7 +96,7 @@ pub fn generate_until(
         panhead_version: env!("CARGO_PKG_VERSION").into(),
         spec: spec.clone(),
         shard: options.shard,
-        schema: Schema::new(),
+        schema: Schema::new(&spec.scenario.setup),
         complete: false,
         statistics: None,
     };

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::DatasetError;
 use crate::scenario::{Conditions, Scenario};
-use crate::simulation::{table3_names, table4_feature_names, ArmTruth, Detection, StudySetup};
+use crate::simulation::{table3_names_of, table4_feature_names, ArmTruth, Detection, StudySetup};
 
 /// Which part of a dataset a folder holds: simulations with `index % count == index_of`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -135,10 +135,10 @@ pub struct Schema {
 }
 
 impl Schema {
-    pub(super) fn new() -> Self {
+    pub(super) fn new(setup: &StudySetup) -> Self {
         let strs = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
         let mut table3 = vec!["run".to_string()];
-        table3.extend(table3_names());
+        table3.extend(table3_names_of(setup));
         table3.extend(strs(&["st_amp", "st_ct"]));
         let mut table4 = strs(&["run", "x_m"]);
         table4.extend(table4_feature_names());

@@ -14,14 +14,12 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use panhead_datasets::diagnosis::{
-    recording_gain_offsets, recording_sections, RecordingSection, SectionLayout,
+    recording_sections, recording_strip_mass, RecordingSection, SectionLayout,
 };
 use panhead_datasets::{
-    estimate_strip_mass_balanced, table3_names, table4_feature_names, DatasetError, Recording,
-    RecordingColumns, StripMassEstimate,
+    table3_names_of, table4_feature_names, Recording, RecordingColumns, StripMassEstimate,
 };
 use panhead_features::Extremum;
-use panhead_pantograph::FlexiblePantograph;
 use serde::Serialize;
 
 use crate::error::StudyError;
@@ -168,7 +166,7 @@ pub fn diagnose(
     rec.check_rate(recording, setup.processing.band.fmax)?;
     let sections = recording_sections(&rec, setup, &SectionLayout::of(&setup.line))?;
     let mut loaded: BTreeMap<u64, SpeedModels> = BTreeMap::new();
-    let (t3, t4) = (table3_names(), table4_feature_names());
+    let (t3, t4) = (table3_names_of(setup), table4_feature_names());
     let mut out = Diagnosis {
         format: FORMAT,
         recording: recording.to_path_buf(),
@@ -180,13 +178,7 @@ pub fn diagnose(
         strip_mass: None,
         strip_mass_error: None,
     };
-    match FlexiblePantograph::new(&setup.pantograph)
-        .map_err(DatasetError::from)
-        .and_then(|p| {
-            let [lr, ll, tr, tl] = &rec.acc;
-            let offsets = recording_gain_offsets(setup, &sections);
-            estimate_strip_mass_balanced(&p, [(lr, ll), (tr, tl)], rec.dt, offsets)
-        }) {
+    match recording_strip_mass(&rec, setup, &sections) {
         Ok(m) => out.strip_mass = Some(m),
         Err(e) => out.strip_mass_error = Some(e.to_string()),
     }
