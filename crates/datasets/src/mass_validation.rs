@@ -15,7 +15,7 @@ use crate::error::{check, DatasetError};
 use crate::process::Processor;
 use crate::scenario::Scenario;
 use crate::simulation::StudySetup;
-use crate::strip_mass::estimate_strip_mass_balanced;
+use crate::strip_mass::recorded_strip_mass;
 
 /// The largest relative RMSE of the run's factor that passes (the 5 %).
 pub const MASS_RMSE_MAX: f64 = 0.05;
@@ -154,8 +154,9 @@ pub fn validate_strip_mass(
     scenario.setup = config.setup.clone();
     scenario.validate()?;
     let counts = config.setup.counts()?;
-    let pantograph = FlexiblePantograph::new(&config.setup.pantograph)?;
-    let processor = Processor::new(config.setup.processing)?;
+    // The strip model and the processing, refused before any run.
+    FlexiblePantograph::new(&config.setup.pantograph)?;
+    Processor::new(config.setup.processing)?;
     let total = config.speeds.len() * config.runs;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let mut checks = Vec::with_capacity(config.speeds.len());
@@ -173,18 +174,12 @@ pub fn validate_strip_mass(
             },
             &|_, draw, result| {
                 let out = result.run.as_ref().expect("kept run");
-                let (dt, strips) =
-                    processor.recorded_strips(out, 0, &draw.sensors, draw.conditions.seed)?;
-                let e = estimate_strip_mass_balanced(
-                    &pantograph,
-                    [
-                        (&strips[0].right, &strips[0].left),
-                        (&strips[1].right, &strips[1].left),
-                    ],
-                    dt,
-                    config
-                        .setup
-                        .sensor_gain_offsets(&result.windows, draw.conditions.speed_kmh),
+                let e = recorded_strip_mass(
+                    &config.setup,
+                    out,
+                    draw.conditions.speed_kmh,
+                    (&draw.sensors, draw.conditions.seed),
+                    &result.windows,
                 )?;
                 progress(
                     done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,

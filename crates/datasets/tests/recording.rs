@@ -49,6 +49,14 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(1e-300)
 }
 
+/// The largest [`rel`] over two rows.
+fn worst_rel(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(a, b)| rel(*a, *b))
+        .fold(0.0, f64::max)
+}
+
 #[test]
 fn a_simulated_run_as_a_recording_gives_its_features() {
     let c = config(None);
@@ -61,12 +69,7 @@ fn a_simulated_run_as_a_recording_gives_its_features() {
     let rec = Recording::read(&path, &names, Some(supports)).unwrap();
     let s = recording_sections(&rec, &c.setup, &layout).unwrap();
     assert_eq!(s.len(), 1);
-    let worst = s[0]
-        .table3
-        .iter()
-        .zip(&r.table3)
-        .map(|(a, b)| rel(*a, *b))
-        .fold(0.0, f64::max);
+    let worst = worst_rel(&s[0].table3, &r.table3);
     // 2.3e-13 measured.
     assert!(worst < 1e-9, "{worst}");
     assert_eq!(s[0].arms.len(), r.detected.len());
@@ -104,12 +107,7 @@ fn a_simulated_run_as_a_recording_gives_its_features() {
         .fold(0.0, f64::max);
     assert!(worst_x < 1e-9, "{worst_x} m");
     let si = recording_sections(&integrated, &c.setup, &layout).unwrap();
-    let worst = si[0]
-        .table3
-        .iter()
-        .zip(&r.table3)
-        .map(|(a, b)| rel(*a, *b))
-        .fold(0.0, f64::max);
+    let worst = worst_rel(&si[0].table3, &r.table3);
     assert!(worst < 1e-6, "{worst}");
     assert!((run.dt - integrated.dt).abs() < 1e-12);
     // Without the survey the section starts from the first sample, one step (1.4 cm)
@@ -142,12 +140,7 @@ fn the_strip_mass_column_is_the_runs_estimate_in_the_datasets_and_the_recording(
     let rec = Recording::read(&path, &RecordingColumns::default(), Some(supports)).unwrap();
     let s = recording_sections(&rec, &c.setup, &SectionLayout::of(&c.setup.line)).unwrap();
     assert_eq!(s[0].table3.len(), 37);
-    let worst = s[0]
-        .table3
-        .iter()
-        .zip(&r.table3)
-        .map(|(a, b)| rel(*a, *b))
-        .fold(0.0, f64::max);
+    let worst = worst_rel(&s[0].table3, &r.table3);
     assert!(worst < 1e-9, "{worst}");
     // Too short to weigh the strips: with the column on, the recording is refused.
     let short = Recording {
