@@ -65,6 +65,7 @@ fn a_small_study_end_to_end() {
     assert_eq!(
         keys(&r),
         [
+            "arm_error",
             "arm_lateral",
             "profile",
             "sa",
@@ -133,6 +134,37 @@ fn a_small_study_end_to_end() {
             e > 1e-4 && e < 0.2 && (0.0..=1.0).contains(&ceiling),
             "{e} {ceiling}"
         );
+        // Where the per-arm error lies: its totals are `arm_lateral`'s, its bands split
+        // every arm once.
+        let b = &r["arm_error"][speed];
+        assert_eq!(keys(b), ["sc2", "sc3"]);
+        let fields = [
+            "arms",
+            "leading_rmse_m",
+            "model_rmse_m",
+            "physics_rmse_m",
+            "trailing_rmse_m",
+        ];
+        let close = |a: &Value, b: &Value| {
+            let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+            assert!((a - b).abs() <= 1e-12 * b.abs(), "{a} {b}");
+        };
+        close(&b["sc3"]["physics_rmse_m"], &m["physics_deviation_rmse_m"]);
+        close(&b["sc3"]["model_rmse_m"], &m["sc3_deviation_rmse_m"]);
+        close(&b["sc2"]["model_rmse_m"], &m["sc2_deviation_rmse_m"]);
+        assert_eq!(b["sc3"]["arms"], m["sc3_arms"]);
+        for sc in ["sc2", "sc3"] {
+            let mut all = fields.to_vec();
+            all.push("by_nominal_y");
+            all.sort();
+            assert_eq!(keys(&b[sc]), all);
+            let bands = b[sc]["by_nominal_y"].as_array().unwrap();
+            assert_eq!(bands.len(), 3);
+            let n: u64 = bands.iter().map(|x| x["arms"].as_u64().unwrap()).sum();
+            assert_eq!(Some(n), b[sc]["arms"].as_u64());
+            assert_eq!(bands[0]["nominal_y_min_m"], 0.0);
+            assert_eq!(bands[2]["nominal_y_max_m"], Value::Null);
+        }
     }
     for speed in ["200", "300"] {
         assert_eq!(keys(&r["sa_paper8"][speed]), keys(&r["sa"][speed]));

@@ -10,6 +10,7 @@
 //! - `cache/`: the figures' extra simulations (Figs. 8 and 18);
 //! - `figures/*.svg|png`, `results.json`, `report.md`.
 
+mod arm_error;
 pub(crate) mod arms;
 mod figures;
 pub(crate) mod plot;
@@ -339,6 +340,7 @@ impl Study {
         for &speed in &profile.speeds_kmh {
             outcomes.push(pool.install(|| models(dir, profile, speed, &progress))?);
         }
+        let budgets = arm_error::budgets(dir, &outcomes)?;
         timings.models = t.elapsed().as_secs_f64();
 
         // The numbers first: a figure that cannot be drawn loses none of them.
@@ -347,7 +349,7 @@ impl Study {
         timings.figures = t.elapsed().as_secs_f64();
         let write_results = |timings: &mut Timings| -> Result<(), StudyError> {
             timings.total = t0.elapsed().as_secs_f64();
-            let results = report::results_json(profile, &outcomes, timings);
+            let results = report::results_json(profile, &outcomes, &budgets, timings);
             write_file(
                 &dir.join("results.json"),
                 format!("{}\n", serde_json::to_string_pretty(&results)?).as_bytes(),
@@ -360,7 +362,14 @@ impl Study {
         timings.figures += t.elapsed().as_secs_f64();
         write_results(&mut timings)?;
         let figures_list = drawn.as_ref().map(|v| v.as_slice()).unwrap_or(&[]);
-        let text = report::markdown(profile, &outcomes, &manifests, &timings, figures_list);
+        let text = report::markdown(
+            profile,
+            &outcomes,
+            &budgets,
+            &manifests,
+            &timings,
+            figures_list,
+        );
         write_file(&dir.join("report.md"), text.as_bytes())?;
         // Last, so that a folder with checksums is a finished study (`--verify`).
         verify::write_checksums(dir, profile)?;

@@ -6,6 +6,7 @@ use std::path::Path;
 use panhead_datasets::Manifest;
 use serde_json::{json, Map, Value};
 
+use super::arm_error::{self, ErrorBudget};
 use super::arms::{ArmOutcome, Ceiling};
 use super::{speed_key, ClassifierOutcome, Profile, SpeedOutcome, Timings};
 use crate::error::StudyError;
@@ -111,9 +112,14 @@ fn arm_json(o: &ArmOutcome, c: &Ceiling) -> Value {
     })
 }
 
-/// `results.json`: `{profile, st_amp, st_ct, sa, sa_paper8, arm_lateral, timings_s}`,
-/// speeds as string keys.
-pub fn results_json(profile: &Profile, outcomes: &[SpeedOutcome], t: &Timings) -> Value {
+/// `results.json`: `{profile, st_amp, st_ct, sa, sa_paper8, arm_lateral, arm_error,
+/// timings_s}`, speeds as string keys.
+pub fn results_json(
+    profile: &Profile,
+    outcomes: &[SpeedOutcome],
+    budgets: &[ErrorBudget],
+    t: &Timings,
+) -> Value {
     let mm = 1000.0;
     let (mut amp, mut ct, mut sa) = (Map::new(), Map::new(), Map::new());
     let (mut paper8, mut lateral) = (Map::new(), Map::new());
@@ -143,6 +149,7 @@ pub fn results_json(profile: &Profile, outcomes: &[SpeedOutcome], t: &Timings) -
         "sa": sa,
         "sa_paper8": paper8,
         "arm_lateral": lateral,
+        "arm_error": arm_error::json(budgets, num),
         "timings_s": {
             "datasets": t.datasets,
             "models": t.models,
@@ -192,6 +199,7 @@ fn mean(v: impl Iterator<Item = f64>) -> f64 {
 pub fn markdown(
     profile: &Profile,
     outcomes: &[SpeedOutcome],
+    budgets: &[ErrorBudget],
     manifests: &[[Manifest; 3]],
     t: &Timings,
     figures: &[(String, String)],
@@ -449,6 +457,7 @@ pub fn markdown(
         );
     }
     push(&mut s, String::new());
+    push(&mut s, arm_error::markdown(budgets));
     push(&mut s, "## Which features matter\n".into());
     push(&mut s, "Permutation importance on Scenario 3 (the paper leaves this open): the five features whose shuffling hurts each model most, at each speed.\n".into());
     for (k, name) in super::MODELS.iter().enumerate() {
