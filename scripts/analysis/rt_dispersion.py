@@ -16,6 +16,10 @@ Usage:
       error of the found and of the placed arms apart.
   python3 scripts/analysis/rt_dispersion.py detections DATASET_DIR ...
       Every run with a false detection or a missed arm, with its St_amp and St_ct.
+  python3 scripts/analysis/rt_dispersion.py sources SPEED [TOML LINE ...]
+      Fig. 17's vertical randomness split by source on fig17's draws (30 runs, seed 5):
+      all three, the dropper lengths alone, the mast heights alone, the wear alone; the
+      std across runs of both strips' Rt_stag at the arms, averaged over the arms.
 
 Extra TOML lines are appended to the scenario file, e.g.
   '[setup.processing.band]' 'fmin = 5.0' 'fmax = 50.0' 'dj = 0.0833333333333'
@@ -45,6 +49,23 @@ FIG17_CASES = {
     "vertical": "[installation]\nsteady_arm_lateral_std_ratio = 0.0\n",
     "lateral": NO_VERTICAL,
     "both": "",
+}
+
+
+def vertical_only(masts, droppers, wear):
+    """Fig. 17's vertical randomness with only the named sources left on."""
+    text = "[installation]\nsteady_arm_lateral_std_ratio = 0.0\n"
+    text += "" if masts else "mast_height_std = 0.0\n"
+    text += "" if droppers else "dropper_length_std = 0.0\n"
+    text += "" if wear else "[installation.wear]\nmax_depth = 0.0\nrms_depth = 0.0\n"
+    return text
+
+
+SOURCES = {
+    "vertical": vertical_only(True, True, True),
+    "droppers": vertical_only(False, True, False),
+    "masts": vertical_only(True, False, False),
+    "wear": vertical_only(False, False, True),
 }
 ARM_VARIANTS = {
     "as_is": "",
@@ -80,17 +101,31 @@ def deviation_errors(records, placed=None):
 def fig17(speed, extra):
     for case, lines in FIG17_CASES.items():
         records = generate(f"fig17_{case}_{speed}", FIG17_HEAD + lines + extra, speed, 30, 5)
-        by_arm = {}
-        for r in records:
-            for row in r["table4"]:
-                by_arm.setdefault(round(r["arms"][row["arm"]]["x_m"]), []).append(row["features"][0])
-        kept = [v for v in by_arm.values() if len(v) >= 0.8 * len(records)]
-        std = np.mean([np.std(v, ddof=1) for v in kept])
-        mean_abs = np.mean([abs(np.mean(v)) for v in kept])
+        std, mean_abs, kept = arm_std(records, 0)
         e = deviation_errors(records) * 1000
         print(f"{speed} km/h {case:8}: Rt_stag std at the arms {std:.3f}, mean |Rt_stag| "
               f"{mean_abs:.2f}, per-arm deviation error {np.sqrt(np.mean(e ** 2)):.1f} mm rms "
-              f"({len(kept)} arms)")
+              f"({kept} arms)")
+
+
+def arm_std(records, column):
+    """The std across runs of a Table 4 column at each arm and its mean |value|, both
+    averaged over the arms that at least 80 % of the runs detected, and their count."""
+    by_arm = {}
+    for r in records:
+        for row in r["table4"]:
+            by_arm.setdefault(round(r["arms"][row["arm"]]["x_m"]), []).append(row["features"][column])
+    kept = [v for v in by_arm.values() if len(v) >= 0.8 * len(records)]
+    std = np.mean([np.std(v, ddof=1) for v in kept])
+    return std, np.mean([abs(np.mean(v)) for v in kept]), len(kept)
+
+
+def sources(speed, extra):
+    for case, lines in SOURCES.items():
+        records = generate(f"sources_{case}_{speed}", FIG17_HEAD + lines + extra, speed, 30, 5)
+        lead, trail = arm_std(records, 0)[0], arm_std(records, 1)[0]
+        print(f"{speed} km/h {case:9}: Rt_stag std at the arms, leading {lead:.4f}, "
+              f"trailing {trail:.4f}")
 
 
 def arms(speed, count, variant, extra):
@@ -133,6 +168,8 @@ def main(argv):
         fig17(argv[1], "\n".join(argv[2:]) + "\n")
     elif len(argv) >= 4 and argv[0] == "arms":
         arms(argv[1], argv[2], argv[3], "\n".join(argv[4:]) + "\n")
+    elif len(argv) >= 2 and argv[0] == "sources":
+        sources(argv[1], "\n".join(argv[2:]) + "\n")
     elif len(argv) >= 2 and argv[0] == "detections":
         detections(argv[1:])
     else:
