@@ -13,6 +13,11 @@ Usage:
       Two datasets of the same draws, the second with scattered strip masses (e.g. a
       `validate robustness` study's clean/ and mass_20pc/ Scenario 1 datasets); prints p
       of each Rt_stag feature of Table 3 from the ratio of the two, with the correlation.
+  python3 scripts/analysis/mass_exponent.py scale NOMINAL_DIR DATASET_DIR OUT_CSV
+      Fits p of every rt_* and sawp_* column of Table 3 on NOMINAL_DIR (the `nominal`
+      mode's dataset at the speed), then writes DATASET_DIR's table3.csv with each of
+      those columns multiplied by μ^−p, μ each run's true strip-mass factor: what a
+      mass-scaled Table 3 would give a model search (`panhead ml cv --data OUT_CSV ...`).
 
 The binary is $PANHEAD (default target/release/panhead), the folders go under $OUT
 (default mass-exponent/); a rerun resumes the datasets already made.
@@ -93,11 +98,24 @@ def pair(clean_dir, mass_dir):
                   f"log-ratio std {y.std():.3f} -> {resid.std():.3f} once scaled ({keep.sum()} runs)")
 
 
+def scale(nominal_dir, dataset_dir, out_csv):
+    nominal_table = pd.read_csv(nominal_dir + "/table3.csv")
+    mu_nominal = np.array([r["strip_mass_factor"] for r in records(nominal_dir)])
+    table = pd.read_csv(dataset_dir + "/table3.csv")
+    mu = np.array([r.get("strip_mass_factor", 1.0) for r in records(dataset_dir)])
+    for name in table.columns:
+        if ("_rt_" in name or "_sawp_" in name) and np.all(nominal_table[name] != 0):
+            table[name] = table[name] * mu ** -exponent(mu_nominal, nominal_table[name])
+    table.to_csv(out_csv, index=False)
+
+
 def main(argv):
     if len(argv) >= 2 and argv[0] == "nominal":
         nominal(argv[1:])
     elif len(argv) == 3 and argv[0] == "pair":
         pair(argv[1], argv[2])
+    elif len(argv) == 4 and argv[0] == "scale":
+        scale(argv[1], argv[2], argv[3])
     else:
         sys.exit(__doc__)
 
