@@ -13,6 +13,11 @@ Usage:
       Two datasets of the same draws, the second with scattered strip masses (e.g. a
       `validate robustness` study's clean/ and mass_20pc/ Scenario 1 datasets); prints p
       of each Rt_stag feature of Table 3 from the ratio of the two, with the correlation.
+  python3 scripts/analysis/mass_exponent.py exponents NOMINAL_DIR ...
+      The setting `table3_mass_exponents` from the `nominal` mode's datasets (one per
+      speed, e.g. $OUT/nominal_100 $OUT/nominal_200 $OUT/nominal_300): per dataset a row
+      [speed_kmh, p of each rt_* and sawp_* column of Table 3, in the table's order],
+      printed as TOML for a scenario's or profile's [setup].
   python3 scripts/analysis/mass_exponent.py scale NOMINAL_DIR DATASET_DIR OUT_CSV
       Fits p of every rt_* and sawp_* column of Table 3 on NOMINAL_DIR (the `nominal`
       mode's dataset at the speed), then writes DATASET_DIR's table3.csv with each of
@@ -98,14 +103,32 @@ def pair(clean_dir, mass_dir):
                   f"log-ratio std {y.std():.3f} -> {resid.std():.3f} once scaled ({keep.sum()} runs)")
 
 
+def scaled_columns(table):
+    """Table 3's columns that a strip's mass scales (panhead_datasets::mass_scaled_columns)."""
+    return [n for n in table.columns if "_rt_" in n or "_sawp_" in n]
+
+
+def exponents(folders):
+    rows = []
+    for folder in folders:
+        table = pd.read_csv(folder + "/table3.csv")
+        recs = records(folder)
+        mu = np.array([r["strip_mass_factor"] for r in recs])
+        speed = np.mean([r["speed_kmh"] for r in recs])
+        rows.append([round(speed, 3)] + [round(exponent(mu, table[n]), 4) for n in scaled_columns(table)])
+    print("table3_mass_exponents = [")
+    for row in rows:
+        print("    [" + ", ".join(f"{v}" for v in row) + "],")
+    print("]")
+
+
 def scale(nominal_dir, dataset_dir, out_csv):
     nominal_table = pd.read_csv(nominal_dir + "/table3.csv")
     mu_nominal = np.array([r["strip_mass_factor"] for r in records(nominal_dir)])
     table = pd.read_csv(dataset_dir + "/table3.csv")
     mu = np.array([r.get("strip_mass_factor", 1.0) for r in records(dataset_dir)])
-    for name in table.columns:
-        if ("_rt_" in name or "_sawp_" in name) and np.all(nominal_table[name] != 0):
-            table[name] = table[name] * mu ** -exponent(mu_nominal, nominal_table[name])
+    for name in scaled_columns(table):
+        table[name] = table[name] * mu ** -exponent(mu_nominal, nominal_table[name])
     table.to_csv(out_csv, index=False)
 
 
@@ -114,6 +137,8 @@ def main(argv):
         nominal(argv[1:])
     elif len(argv) == 3 and argv[0] == "pair":
         pair(argv[1], argv[2])
+    elif len(argv) >= 2 and argv[0] == "exponents":
+        exponents(argv[1:])
     elif len(argv) == 4 and argv[0] == "scale":
         scale(argv[1], argv[2], argv[3])
     else:

@@ -165,6 +165,48 @@ pub(crate) const CASES: &[Case] = &[
         no_output: Some("ds_share"),
     },
     Case {
+        // A mass exponent out of its range names its column.
+        files: &[(
+            "s_mexp.toml",
+            "name = \"s\"\n[setup]\ntable3_mass_exponents = [[300.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]]\n",
+        )],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/s_mexp.toml",
+            "--speed",
+            "300",
+            "--count",
+            "1",
+            "--out",
+            "{d}/ds_mexp",
+        ],
+        needle: "table3_mass_exponents[0].leading_rt_min",
+        no_output: Some("ds_mexp"),
+    },
+    Case {
+        // A row of the wrong length is refused by the parser.
+        files: &[(
+            "s_mexp2.toml",
+            "name = \"s\"\n[setup]\ntable3_mass_exponents = [[300.0, 0.0, 0.0]]\n",
+        )],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/s_mexp2.toml",
+            "--speed",
+            "300",
+            "--count",
+            "1",
+            "--out",
+            "{d}/ds_mexp2",
+        ],
+        needle: "table3_mass_exponents",
+        no_output: Some("ds_mexp2"),
+    },
+    Case {
         files: &[(
             "s_clip.toml",
             "name = \"s\"\n[sensors]\nrange_m_s2 = 1e-6\n",

@@ -199,17 +199,20 @@ pub fn recording_sections(
             })
         })
         .collect::<Result<Vec<_>, DatasetError>>()?;
-    if setup.table3_strip_mass {
+    if setup.reads_strip_mass() {
         // The strips weigh the same all along: the whole recording's estimate for every
         // section, as `infer` reports it.
         let mass = recording_strip_mass(rec, setup, &sections).map_err(|e| {
             DatasetError::StripMass(format!(
-                "the setup's Table 3 reads the strip mass (table3_strip_mass), and this \
-                 recording gives none: {e}"
+                "the setup's Table 3 reads the strip mass (table3_strip_mass or \
+                 table3_mass_exponents), and this recording gives none: {e}"
             ))
         })?;
         for s in &mut sections {
-            s.table3.push(mass.factor);
+            setup.scale_table3_by_mass(&mut s.table3, mass.factor, s.mean_speed_kmh)?;
+            if setup.table3_strip_mass {
+                s.table3.push(mass.factor);
+            }
         }
     }
     Ok(sections)

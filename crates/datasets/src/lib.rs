@@ -97,7 +97,7 @@ pub use scenario::{
     simulation_seed, Conditions, RecordingConditions, Scenario, SimulationDraw, SpeedVariation,
     StaggerDraw,
 };
-pub use setup::DEFAULT_WIRE_SHARE;
+pub use setup::{mass_scaled_columns, DEFAULT_WIRE_SHARE};
 pub use simulation::{
     detect_arms, simulate, simulate_installed, table3_names, table3_names_of, table3_of,
     table4_feature_names, table4_rows, ArmTruth, Detection, RunConfig, SimulationResult, StudyLine,

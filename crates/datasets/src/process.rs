@@ -120,6 +120,14 @@ pub use crate::recording::SENSOR_STREAM;
 /// first).
 pub const STRIPS: [&str; 2] = ["leading", "trailing"];
 
+/// Table 3's column names (leading strip first, as in the paper).
+pub fn table3_names() -> Vec<String> {
+    STRIPS
+        .iter()
+        .flat_map(|s| panhead_features::strip_feature_names(s))
+        .collect()
+}
+
 /// One strip's signals: SAWP per sample and per window.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StripTrace {

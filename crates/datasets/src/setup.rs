@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{check, DatasetError};
 use crate::line::{Line, LineConfig};
-use crate::process::{Processing, RunWindows};
+use crate::process::{table3_names, Processing, RunWindows};
 
 /// Everything fixed across the simulations of a study: the line, the pantograph, the
 /// integration and the signal processing.
@@ -86,6 +86,28 @@ pub struct StudySetup {
     /// when `false`.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub table3_strip_mass: bool,
+    /// Table 3 read as at the nominal strip mass: rows `[speed_kmh, p₁, …, p₂₀]`, speeds
+    /// increasing, `p` the exponent of `|feature| ∝ μ^p` of each of the 20 columns
+    /// [`mass_scaled_columns`] (each strip's SAWP and `Rt_stag` columns) against the
+    /// strip-mass factor μ, fitted on nominal-line runs with scattered strip mass
+    /// (`python3 scripts/analysis/mass_exponent.py exponents`, `docs/robustness.md`). Each
+    /// of those columns is multiplied by `μ̂^−p`, μ̂ the run's (or the recording's)
+    /// strip-mass estimate, the one `table3_strip_mass` reports, with `p` interpolated
+    /// linearly in the run's (or section's) speed and held at the ends
+    /// ([`StudySetup::scale_table3_by_mass`]). Default `None` (Table 3 as measured); left
+    /// out of files when `None`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub table3_mass_exponents: Option<Vec<[f64; 21]>>,
+}
+
+/// The Table 3 columns that `table3_mass_exponents` scales, in its rows' order: each
+/// strip's SAWP and `Rt_stag` columns (the levels a strip's mass sets), not its PSD
+/// peaks.
+pub fn mass_scaled_columns() -> Vec<String> {
+    table3_names()
+        .into_iter()
+        .filter(|n| n.contains("_sawp_") || n.contains("_rt_"))
+        .collect()
 }
 
 /// The default `gain_wire_share`: `ρ = k/(s − k)` of each strip from the slopes per metre
@@ -102,6 +124,9 @@ pub const DEFAULT_WIRE_SHARE: [[f64; 3]; 3] = [
 fn is_default_wire_share(rows: &[[f64; 3]]) -> bool {
     rows == DEFAULT_WIRE_SHARE
 }
+
+/// The largest |p| `table3_mass_exponents` takes: the measured ones lie within ±1.5.
+const MAX_MASS_EXPONENT: f64 = 3.0;
 
 /// The default `deviation_saturation_m`: `y₀` of `rt = g·artanh(y/y₀)` fitted (least
 /// squares, `g` free) to the mean extremes of `Rt_stag` against `St_amp` 0.05–0.30 m on
@@ -151,6 +176,7 @@ impl Default for StudySetup {
             detection_heave_lag: Some(DEFAULT_HEAVE_LAG.to_vec()),
             gain_wire_share: DEFAULT_WIRE_SHARE.to_vec(),
             table3_strip_mass: false,
+            table3_mass_exponents: None,
         }
     }
 }
@@ -224,6 +250,23 @@ impl StudySetup {
                 check(&field, *v, v.abs() < 1.0, "from -1 to 1, exclusive")?;
             }
         }
+        if let Some(rows) = &self.table3_mass_exponents {
+            let field = "setup.table3_mass_exponents";
+            check(
+                field,
+                0.0,
+                !rows.is_empty(),
+                "at least one row [speed_kmh, 20 exponents]",
+            )?;
+            check_speed_rows(field, rows)?;
+            let names = mass_scaled_columns();
+            for (i, r) in rows.iter().enumerate() {
+                for (name, v) in names.iter().zip(&r[1..]) {
+                    let field = format!("{field}[{i}].{name}");
+                    check(&field, *v, v.abs() <= MAX_MASS_EXPONENT, "from -3 to 3")?;
+                }
+            }
+        }
         for (field, v) in [
             ("setup.extremum_prominence", self.extremum_prominence),
             ("setup.detection_prominence", self.detection_prominence),
@@ -245,6 +288,44 @@ impl StudySetup {
             let rt = &windows.strips[s].rt;
             c[s] - rho[s] * rt.iter().sum::<f64>() / rt.len().max(1) as f64
         }))
+    }
+
+    /// Whether Table 3 needs the run's strip-mass estimate: for its `strip_mass` column or
+    /// for `table3_mass_exponents`.
+    pub fn reads_strip_mass(&self) -> bool {
+        self.table3_strip_mass || self.table3_mass_exponents.is_some()
+    }
+
+    /// Multiplies each of [`mass_scaled_columns`] in `row` (Table 3's first 36 values) by
+    /// `factor^−p`, `p` from `table3_mass_exponents` at `speed_kmh`; nothing without it.
+    pub fn scale_table3_by_mass(
+        &self,
+        row: &mut [f64],
+        factor: f64,
+        speed_kmh: f64,
+    ) -> Result<(), DatasetError> {
+        let Some(p) = self
+            .table3_mass_exponents
+            .as_ref()
+            .and_then(|rows| at_speed(rows, speed_kmh))
+        else {
+            return Ok(());
+        };
+        check(
+            "strip-mass estimate",
+            factor,
+            factor > 0.0,
+            "finite and > 0 to scale Table 3 (table3_mass_exponents)",
+        )?;
+        let names = table3_names();
+        for (k, column) in mass_scaled_columns().iter().enumerate() {
+            let i = names
+                .iter()
+                .position(|n| n == column)
+                .expect("a Table 3 column");
+            row[i] *= factor.powf(-p[k + 1]);
+        }
+        Ok(())
     }
 
     /// `deviation_calibration` at `speed_kmh`: `[[y₀, g] leading, [y₀, g] trailing]`,

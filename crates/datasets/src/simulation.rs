@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::DatasetError;
 use crate::line::Line;
+pub use crate::process::table3_names;
 use crate::process::{Processor, RunWindows};
 pub use crate::run_config::RunConfig;
 use crate::scenario::SimulationDraw;
@@ -68,14 +69,6 @@ pub struct SimulationResult {
     pub solver_seconds: f64,
     /// Wall time of SAWP, windows, features and detection (s).
     pub processing_seconds: f64,
-}
-
-/// Table 3's column names (leading strip first, as in the paper).
-pub fn table3_names() -> Vec<String> {
-    crate::process::STRIPS
-        .iter()
-        .flat_map(|s| panhead_features::strip_feature_names(s))
-        .collect()
 }
 
 /// The name of Table 3's optional strip-mass column ([`StudySetup::table3_strip_mass`]).
@@ -361,10 +354,13 @@ pub(crate) fn process(
         c.seed,
     )?;
     let mut features = table3_of(&windows, setup)?;
-    if setup.table3_strip_mass {
+    if setup.reads_strip_mass() {
         let recorder = (&run.draw.sensors, c.seed);
         let mass = recorded_strip_mass(setup, &out, c.speed_kmh, recorder, &windows)?;
-        features.push(mass.factor);
+        setup.scale_table3_by_mass(&mut features, mass.factor, c.speed_kmh)?;
+        if setup.table3_strip_mass {
+            features.push(mass.factor);
+        }
     }
     let (from, to) = (windows.centre[0], windows.centre[windows.centre.len() - 1]);
     let supports: Vec<usize> = (1..line.supports().len() - 1)

@@ -9,8 +9,8 @@ use panhead_datasets::output::signals_table;
 use panhead_datasets::recording::{sidecar_path, RecordingMeta};
 use panhead_datasets::summary::run_summary;
 use panhead_datasets::{
-    simulate, table3_names, table3_names_of, Line, Recording, RecordingColumns, RunConfig,
-    SimulationResult, STRIP_MASS_COLUMN,
+    mass_scaled_columns, simulate, table3_names, table3_names_of, Line, Recording,
+    RecordingColumns, RunConfig, SimulationResult, STRIP_MASS_COLUMN,
 };
 use panhead_interaction_solver::SpeedProfile;
 
@@ -157,6 +157,47 @@ fn the_strip_mass_column_is_the_runs_estimate_in_the_datasets_and_the_recording(
     assert!(e.contains("table3_strip_mass"), "{e}");
     one_span.table3_strip_mass = false;
     assert!(recording_sections(&short, &one_span, &SectionLayout::of(&one_span.line)).is_ok());
+}
+
+#[test]
+fn mass_exponents_scale_the_levels_by_the_runs_estimate() {
+    let plain = config(None);
+    let mut c = plain.clone();
+    c.setup.table3_strip_mass = true;
+    // Rows at 100 and 300 km/h: the run's 197 km/h reads 0.485 of the way between them.
+    let (lo, hi): (Vec<f64>, Vec<f64>) = (0..20)
+        .map(|k| (-0.5 + 0.05 * k as f64, 0.3 - 0.02 * k as f64))
+        .unzip();
+    let row = |speed: f64, p: &[f64]| -> [f64; 21] {
+        std::array::from_fn(|j| if j == 0 { speed } else { p[j - 1] })
+    };
+    c.setup.table3_mass_exponents = Some(vec![row(100.0, &lo), row(300.0, &hi)]);
+    let (r0, r) = (run(&plain), run(&c));
+    let mu = r.table3[36];
+    let t = (197.0 - 100.0) / 200.0;
+    let names = table3_names();
+    let scaled = mass_scaled_columns();
+    assert_eq!(scaled.len(), 20);
+    for (i, name) in names.iter().enumerate() {
+        let expected = match scaled.iter().position(|n| n == name) {
+            Some(k) => r0.table3[i] * mu.powf(-(lo[k] + t * (hi[k] - lo[k]))),
+            None => r0.table3[i],
+        };
+        assert!(
+            rel(r.table3[i], expected) < 1e-12,
+            "{name}: {} vs {expected}",
+            r.table3[i]
+        );
+    }
+    // The estimate is not 1, so the levels did move.
+    assert!((mu - 1.0).abs() > 1e-4, "{mu}");
+    // A recording of the run scales its section the same way.
+    let path = write_recording(&r, "mass_exponents.csv");
+    let supports = Line::new(&c.setup.line).unwrap().supports().to_vec();
+    let rec = Recording::read(&path, &RecordingColumns::default(), Some(supports)).unwrap();
+    let s = recording_sections(&rec, &c.setup, &SectionLayout::of(&c.setup.line)).unwrap();
+    let worst = worst_rel(&s[0].table3, &r.table3);
+    assert!(worst < 1e-9, "{worst}");
 }
 
 #[test]
