@@ -12,6 +12,12 @@ Usage:
       `band`, the paper's log10 of the band-summed powers, and `per-scale`, the mean over
       the scales of each scale's log10 power ratio.
 
+  python3 scripts/analysis/band_scan.py forces DATASET_DIR
+      At 10.0-35.3 Hz: the correlation across the runs, arm by arm (each arm's mean taken
+      out), of the leading strip's band-summed Rt_stag with the log in-band power of its
+      contact force, the log of the trailing strip's force power over it, and the
+      leading force spectrum's centroid (log frequency), in the window nearest each arm.
+
 The transform is the Torrence & Compo Morlet (omega0 = 6, scales dj = 1/12 apart, power
 |W|^2/s); it is not panhead's code, so the `band` column cross-checks Table 4's
 `leading_rt` (same draws, near the same windows).
@@ -84,9 +90,43 @@ def scan(folder, fmin, fmax):
     print(f"{fmin:.1f}-{fmax:.1f} Hz: " + "; ".join(out) + f" ({len(kept)} arms)", flush=True)
 
 
+def forces(folder, fmin=10.0, fmax=35.3):
+    sc = scales(fmin, fmax)
+    by_arm = {}
+    for path in sorted(glob.glob(folder + "/signals/*.csv")):
+        index = int(path.split("/")[-1][:7])
+        record = json.load(open(f"{folder}/runs/{index:07d}.json"))
+        with open(path) as f:
+            names = f.readline().strip().split(",")
+        d = np.loadtxt(path, delimiter=",", skiprows=1)
+        x_m, dt = d[:, names.index("x_m")], d[:, 0][1] - d[:, 0][0]
+        powers = [windows(x_m, power(d[:, names.index(c)], dt, sc)) for c in
+                  ("force_leading_n", "force_trailing_n", "acc_leading_right", "acc_leading_left")]
+        centre = powers[0][0]
+        lead, trail, right, left = (p[1] for p in powers)
+        for arm in record["arms"]:
+            k = int(np.argmin(np.abs(centre - arm["x_m"])))
+            if k < 8 or k > len(centre) - 8:
+                continue
+            rt = np.log10(right[:, k].sum() / left[:, k].sum())
+            weights = lead[:, k] / lead[:, k].sum()
+            by_arm.setdefault(round(arm["x_m"]), []).append((
+                rt, np.log10(lead[:, k].sum()), np.log10(trail[:, k].sum() / lead[:, k].sum()),
+                np.sum(weights * np.log(1 / sc))))
+    dev = np.concatenate([np.array(v) - np.mean(v, axis=0) for v in by_arm.values() if len(v) >= 5])
+    print(f"Rt_stag at the arms: std {dev[:, 0].std():.4f} ({len(dev)} arm readings)")
+    for j, name in enumerate(("the leading force's in-band power (log)",
+                              "the trailing force's power over the leading's (log)",
+                              "the leading force spectrum's centroid"), 1):
+        print(f"  correlation with {name}: {np.corrcoef(dev[:, 0], dev[:, j])[0, 1]:+.2f}")
+
+
 def main(argv):
     if not argv:
         sys.exit(__doc__)
+    if argv[0] == "forces" and len(argv) == 2:
+        forces(argv[1])
+        return
     bands = argv[1:] or ["10.0:35.3", "10.0:33.0", "10.0:30.0", "10.0:25.0", "10.0:20.0"]
     for b in bands:
         fmin, fmax = (float(v) for v in b.split(":"))

@@ -106,8 +106,12 @@ pub struct StudySetup {
 pub fn mass_scaled_columns() -> Vec<String> {
     table3_names()
         .into_iter()
-        .filter(|n| n.contains("_sawp_") || n.contains("_rt_"))
+        .filter(|n| is_mass_scaled(n))
         .collect()
+}
+
+fn is_mass_scaled(column: &str) -> bool {
+    column.contains("_sawp_") || column.contains("_rt_")
 }
 
 /// The default `gain_wire_share`: `ρ = k/(s − k)` of each strip from the slopes per metre
@@ -317,13 +321,10 @@ impl StudySetup {
             factor > 0.0,
             "finite and > 0 to scale Table 3 (table3_mass_exponents)",
         )?;
-        let names = table3_names();
-        for (k, column) in mass_scaled_columns().iter().enumerate() {
-            let i = names
-                .iter()
-                .position(|n| n == column)
-                .expect("a Table 3 column");
-            row[i] *= factor.powf(-p[k + 1]);
+        let scaled = table3_names().into_iter().enumerate();
+        let scaled = scaled.filter(|(_, n)| is_mass_scaled(n)).map(|(i, _)| i);
+        for (i, p) in scaled.zip(&p[1..]) {
+            row[i] *= factor.powf(-p);
         }
         Ok(())
     }

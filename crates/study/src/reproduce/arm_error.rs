@@ -6,10 +6,10 @@
 
 use std::path::Path;
 
-use panhead_datasets::{records, table4_feature_names};
 use panhead_ml::rmse;
 use serde_json::{json, Map, Value};
 
+use super::arms::{arm_rows, feature_names};
 use super::{dataset_dir, speed_key, SpeedOutcome};
 use crate::error::StudyError;
 
@@ -17,14 +17,15 @@ use crate::error::StudyError;
 pub const BANDS: [(f64, f64); 3] = [(0.0, 0.1), (0.1, 0.2), (0.2, f64::INFINITY)];
 
 /// Each detected arm of a dataset, in `table4.csv`'s order (runs by index, arms along the
-/// line; the order of `M_y`'s rows): nominal position, true deviation and the two strips'
-/// physics estimates (m).
+/// line; the order of `M_y`'s rows): nominal position, true deviation, the two strips'
+/// physics estimates and their mean (m).
 #[derive(Debug, Clone, Default)]
 pub struct ArmEstimates {
     pub nominal_y: Vec<f64>,
     pub truth: Vec<f64>,
     pub leading: Vec<f64>,
     pub trailing: Vec<f64>,
+    pub physics: Vec<f64>,
 }
 
 /// RMSE (m) of each estimate over a set of arms; `None` where the set is empty or the
@@ -49,44 +50,25 @@ pub struct ErrorBudget {
     pub bands: [ArmErrors; 3],
 }
 
-/// The detected arms of the dataset in `dir`.
-pub fn arm_estimates(dir: &Path) -> Result<ArmEstimates, StudyError> {
-    let names = table4_feature_names();
-    let column = |name: &str| names.iter().position(|n| n == name);
-    let (Some(y), Some(lead), Some(trail)) = (
-        column("nominal_y_m"),
-        column("leading_rt_dev_m"),
-        column("trailing_rt_dev_m"),
-    ) else {
-        return Err(StudyError::Usage(
-            "Table 4 lacks its deviation columns".into(),
-        ));
+/// The detected arms of the dataset in `dir`, on a line of `span` (m), read as `M_y`'s
+/// rows are ([`arm_rows`]).
+pub fn arm_estimates(dir: &Path, span: f64) -> Result<ArmEstimates, StudyError> {
+    let rows = arm_rows(&[dir], span)?;
+    let names = feature_names();
+    let column = |name: &str| {
+        let c = names
+            .iter()
+            .position(|n| n == name)
+            .expect("an M_y feature");
+        rows.values.chunks(names.len()).map(|r| r[c]).collect()
     };
-    let mut e = ArmEstimates::default();
-    for r in records(dir)?.values() {
-        for t in &r.table4 {
-            let (Some(truth), Some(&lead), Some(&trail), Some(&y)) = (
-                r.arms.get(t.arm),
-                t.features.get(lead),
-                t.features.get(trail),
-                t.features.get(y),
-            ) else {
-                return Err(StudyError::Usage(format!(
-                    "{}: run {}: a Table 4 row of {} values names arm {} of {}",
-                    dir.display(),
-                    r.conditions.index,
-                    t.features.len(),
-                    t.arm,
-                    r.arms.len()
-                )));
-            };
-            e.nominal_y.push(y);
-            e.truth.push(truth.deviation_m);
-            e.leading.push(lead);
-            e.trailing.push(trail);
-        }
-    }
-    Ok(e)
+    Ok(ArmEstimates {
+        nominal_y: column("nominal_y_m"),
+        leading: column("leading_rt_dev_m"),
+        trailing: column("trailing_rt_dev_m"),
+        truth: rows.deviation,
+        physics: rows.physics,
+    })
 }
 
 /// The errors of the arms that `keep` selects; `model` is `M_y`'s deviation at every arm
@@ -97,17 +79,11 @@ pub fn errors(e: &ArmEstimates, model: Option<&[f64]>, keep: impl Fn(usize) -> b
     let pick = |v: &[f64]| idx.iter().map(|&i| v[i]).collect::<Vec<f64>>();
     let truth = pick(&e.truth);
     let score = |p: Vec<f64>| (!idx.is_empty()).then(|| rmse(&truth, &p));
-    let (lead, trail) = (pick(&e.leading), pick(&e.trailing));
-    let mean = lead
-        .iter()
-        .zip(&trail)
-        .map(|(a, b)| (a + b) / 2.0)
-        .collect();
     ArmErrors {
         arms: idx.len(),
-        leading: score(lead),
-        trailing: score(trail),
-        physics: score(mean),
+        leading: score(pick(&e.leading)),
+        trailing: score(pick(&e.trailing)),
+        physics: score(pick(&e.physics)),
         model: model.and_then(|m| score(pick(m))),
     }
 }
@@ -133,24 +109,19 @@ pub fn budget(
     }
 }
 
-/// Scenarios 2 and 3 at every speed of the study in `dir`, with `M_y`'s predictions from
-/// `outcomes`.
+/// Scenarios 2 and 3 at every speed of the study in `dir` (a line of `span`, m), with
+/// `M_y`'s predictions from `outcomes`.
 pub(super) fn budgets(
     dir: &Path,
+    span: f64,
     outcomes: &[SpeedOutcome],
 ) -> Result<Vec<ErrorBudget>, StudyError> {
     let mut out = Vec::new();
     for o in outcomes {
         let a = &o.arm_lateral;
-        // The out-of-fold predictions run over Scenario 1's arms, then Scenario 2's.
-        let sc1 = a.folder_rows.first().copied().unwrap_or(0);
-        let sc2_oof = a.cv.leader_oof.get(sc1..);
-        for (sc, model) in [
-            ("sc2", sc2_oof),
-            ("sc3", Some(a.sc3_predictions.as_slice())),
-        ] {
-            let e = arm_estimates(&dataset_dir(dir, sc, o.speed_kmh))?;
-            out.push(budget(&e, model, o.speed_kmh, sc));
+        for (sc, model) in [("sc2", a.sc2_oof()), ("sc3", &a.sc3_predictions[..])] {
+            let e = arm_estimates(&dataset_dir(dir, sc, o.speed_kmh), span)?;
+            out.push(budget(&e, Some(model), o.speed_kmh, sc));
         }
     }
     Ok(out)
@@ -239,6 +210,7 @@ mod tests {
             truth: vec![0.0, 0.01, -0.02, 0.0, 0.05, 0.0],
             leading: vec![0.003, 0.013, -0.02, 0.0, 0.09, 0.04],
             trailing: vec![0.003, 0.007, -0.02, 0.0, 0.05, 0.0],
+            physics: vec![0.003, 0.010, -0.02, 0.0, 0.07, 0.02],
         }
     }
 

@@ -47,6 +47,15 @@ pub struct ArmOutcome {
     pub sc3_predictions: Vec<f64>,
 }
 
+impl ArmOutcome {
+    /// `M_y`'s out-of-fold deviation (m) at Scenario 2's arms: `cv.leader_oof` runs over
+    /// Scenario 1's arms, then Scenario 2's.
+    pub fn sc2_oof(&self) -> &[f64] {
+        let sc1 = self.folder_rows.first().copied().unwrap_or(0);
+        self.cv.leader_oof.get(sc1..).unwrap_or(&[])
+    }
+}
+
 /// The column `M_SA` reads `M_y`'s deviation from (m): out of fold on Scenario 2, the
 /// saved model's on Scenario 3 and on recordings.
 pub const DEVIATION_FEATURE: &str = "my_deviation_m";

@@ -340,7 +340,8 @@ impl Study {
         for &speed in &profile.speeds_kmh {
             outcomes.push(pool.install(|| models(dir, profile, speed, &progress))?);
         }
-        let budgets = arm_error::budgets(dir, &outcomes)?;
+        let span = profile.setup.line.catenary.geometry.span_length;
+        let budgets = arm_error::budgets(dir, span, &outcomes)?;
         timings.models = t.elapsed().as_secs_f64();
 
         // The numbers first: a figure that cannot be drawn loses none of them.

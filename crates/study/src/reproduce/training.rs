@@ -121,10 +121,9 @@ pub(super) fn models(
             model_path,
         )
     })?;
-    // `M_SA` reads `M_y`'s deviation: out of fold on Scenario 2 (the rows after
-    // Scenario 1's), the saved model's on Scenario 3.
-    let n1 = arm_lateral.folder_rows.first().copied().unwrap_or(0);
-    let sc2_my = arm_lateral.cv.leader_oof.get(n1..).unwrap_or(&[]);
+    // `M_SA` reads `M_y`'s deviation: out of fold on Scenario 2, the saved model's on
+    // Scenario 3.
+    let sc2_my = arm_lateral.sc2_oof();
     let mut sa = Vec::new();
     for (name, ignore, my) in [
         (
