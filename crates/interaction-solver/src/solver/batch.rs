@@ -44,6 +44,55 @@ fn lane_of<J>(slots: &[Option<(J, Lane)>], l: usize) -> Option<&Lane> {
         .filter(|lane| !lane.is_done())
 }
 
+/// Adds each lane's influence correction (its first row and values, see
+/// [`Batch::step`]) to its column of the padded increment `delta`, in blocks of rows that
+/// stay in L1 while every lane adds its share: each row of the increment comes from memory
+/// once, not once per lane (a lane's correction spans thousands of rows a step at
+/// 100 km/h). Each value gets the one addition it would get alone.
+fn add_corrections<const B: usize>(
+    delta: &mut [[f64; B]],
+    pad: usize,
+    corrections: &[(usize, Vec<f64>)],
+    cuts: &mut Vec<usize>,
+) {
+    // The rows where the set of lanes with a correction changes, so that between two of
+    // them every row takes the same lanes (`cuts` is kept: no allocation a step).
+    cuts.clear();
+    cuts.extend(
+        corrections
+            .iter()
+            .filter(|(_, c)| !c.is_empty())
+            .flat_map(|(lo, c)| [*lo, lo + c.len()]),
+    );
+    cuts.sort_unstable();
+    cuts.dedup();
+    for w in cuts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let mut lanes = [0; B];
+        let mut count = 0;
+        for (l, (lo, c)) in corrections.iter().enumerate() {
+            if !c.is_empty() && *lo <= a && b <= lo + c.len() {
+                lanes[count] = l;
+                count += 1;
+            }
+        }
+        // In blocks of rows that stay in L1 while each lane adds its share.
+        for r0 in (a..b).step_by(CORRECTION_BLOCK) {
+            let r1 = (r0 + CORRECTION_BLOCK).min(b);
+            let rows = &mut delta[r0 + pad..r1 + pad];
+            for &l in &lanes[..count] {
+                let (lo, c) = &corrections[l];
+                for (d, c) in rows.iter_mut().zip(&c[r0 - lo..r1 - lo]) {
+                    d[l] += c;
+                }
+            }
+        }
+    }
+}
+
+/// Rows of the increment per block of [`add_corrections`] (64 rows of 8 lanes: 4 KB).
+const CORRECTION_BLOCK: usize = 64;
+
 /// Up to `B` runs advancing together.
 pub(super) struct Batch<'r, J: Run, const B: usize> {
     sim: &'r Simulation<'r>,
@@ -68,7 +117,11 @@ pub(super) struct Batch<'r, J: Run, const B: usize> {
     energy: Option<Energy<B>>,
     sparse: Vec<(usize, [f64; B])>,
     sparse_flat: Vec<(usize, usize, usize, f64)>,
-    correction: Vec<f64>,
+    /// Each lane's influence correction `Σ f·u*` of this step: its first row and its
+    /// values (empty when it has none).
+    corrections: Vec<(usize, Vec<f64>)>,
+    /// [`add_corrections`]'s row cuts, kept between steps.
+    cuts: Vec<usize>,
     elong: Vec<[f64; B]>,
     elong_lane: Vec<f64>,
     /// Each dropper's unstretched length in each lane.
@@ -115,7 +168,8 @@ impl<'r, J: Run, const B: usize> Batch<'r, J, B> {
             energy: p.record_energy.then(|| Energy::<B>::new(n)),
             sparse: Vec::new(),
             sparse_flat: Vec::new(),
-            correction: Vec::new(),
+            corrections: (0..B).map(|_| (0, Vec::new())).collect(),
+            cuts: Vec::with_capacity(2 * B),
             elong: Vec::with_capacity(nd),
             elong_lane: Vec::with_capacity(nd),
             lengths: sim.droppers.iter().map(|d| [d.length; B]).collect(),
@@ -215,7 +269,8 @@ impl<'r, J: Run, const B: usize> Batch<'r, J, B> {
             energy,
             sparse,
             sparse_flat,
-            correction,
+            corrections,
+            cuts,
             elong,
             elong_lane,
             lengths,
@@ -287,6 +342,9 @@ impl<'r, J: Run, const B: usize> Batch<'r, J, B> {
             std::array::from_fn::<f64, B, _>(|l| e0[l] + (dt_[l] - db[l]))
         }));
         let mut all_touched = solve.clone();
+        for (_, c) in corrections.iter_mut() {
+            c.clear();
+        }
         for (l, job, lane) in active(slots) {
             let t = lane.next_time(dt);
             lane.touched = lane.solve.clone();
@@ -369,11 +427,12 @@ impl<'r, J: Run, const B: usize> Batch<'r, J, B> {
                     push_dropper(di, 0.0);
                 }
             }
-            // Σ f·u* gathered over the union of the columns' windows first (unit
-            // stride), then added to the lane once.
+            // Σ f·u* gathered over the union of the columns' windows (unit stride); it
+            // is added to the increment with the other lanes' below.
             let (lo, hi) = sim.influence.span(lane.f_prev.iter().map(|&(d, _)| d));
+            let (start, correction) = &mut corrections[l];
             if lo < hi {
-                correction.clear();
+                *start = lo;
                 correction.resize(hi - lo, 0.0);
                 for &(dof, f) in &lane.f_prev {
                     let col = sim.influence.column(dof);
@@ -381,9 +440,6 @@ impl<'r, J: Run, const B: usize> Batch<'r, J, B> {
                     for (c, v) in at.iter_mut().zip(&col.values) {
                         *c = f.mul_add(*v, *c);
                     }
-                }
-                for (d, c) in delta[lo + pad..hi + pad].iter_mut().zip(correction.iter()) {
-                    d[l] += c;
                 }
                 lane.touched = cover(lane.touched.clone(), lo..hi);
             }
@@ -396,6 +452,7 @@ impl<'r, J: Run, const B: usize> Batch<'r, J, B> {
             }
             lane.contacts = cs;
         }
+        add_corrections(delta, pad, corrections, cuts);
         *touched = all_touched.clone();
         // One pass: M·δ by rows, K·δ = (K_int·δ − A·M·δ)/B with K_int·δ the full
         // right-hand side (its dense part formed again from the old s' and p), then
@@ -450,5 +507,52 @@ impl<'r, J: Run, const B: usize> Batch<'r, J, B> {
             lane.step += 1;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Adds the corrections lane by lane, the direct way.
+    fn add_each<const B: usize>(delta: &mut [[f64; B]], pad: usize, cs: &[(usize, Vec<f64>)]) {
+        for (l, (lo, c)) in cs.iter().enumerate() {
+            for (k, v) in c.iter().enumerate() {
+                delta[lo + k + pad][l] += v;
+            }
+        }
+    }
+
+    #[test]
+    fn corrections_are_added_as_lane_by_lane() {
+        let (n, pad) = (700, 7);
+        let mut seed = 11_u64;
+        let mut next = move || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..20 {
+            let base: Vec<[f64; 8]> = (0..n + 2 * pad + 1)
+                .map(|_| std::array::from_fn(|_| next() - 0.5))
+                .collect();
+            // Overlapping, nested, disjoint and empty spans, some longer than a block.
+            let cs: Vec<(usize, Vec<f64>)> = (0..8)
+                .map(|_| {
+                    let lo = (next() * n as f64) as usize;
+                    let len = if next() < 0.2 {
+                        0
+                    } else {
+                        ((next() * (n - lo) as f64) as usize).max(1)
+                    };
+                    (lo, (0..len).map(|_| next() * 1e-3).collect())
+                })
+                .collect();
+            let (mut a, mut b) = (base.clone(), base);
+            add_corrections(&mut a, pad, &cs, &mut Vec::new());
+            add_each(&mut b, pad, &cs);
+            let bits =
+                |d: &[[f64; 8]]| -> Vec<u64> { d.iter().flatten().map(|x| x.to_bits()).collect() };
+            assert_eq!(bits(&a), bits(&b));
+        }
     }
 }
