@@ -518,4 +518,24 @@ pub(crate) const CASES: &[Case] = &[
         needle: "speed_variation.change = 2.5",
         no_output: Some("ds_ramp"),
     },
+    Case {
+        files: &[(
+            "drawn.toml",
+            "name = \"v\"\n[speed_variation]\nshape = \"drawn_ramp\"\nchange_max = -0.1\n",
+        )],
+        args: &[
+            "dataset",
+            "generate",
+            "--scenario",
+            "{d}/drawn.toml",
+            "--speed",
+            "100",
+            "--count",
+            "1",
+            "--out",
+            "{d}/ds_drawn",
+        ],
+        needle: "speed_variation.change_max = -0.1",
+        no_output: Some("ds_drawn"),
+    },
 ];

@@ -72,7 +72,9 @@ pub fn realistic() -> RecordingConditions {
 /// and 2 kHz with their anti-alias filters (the simulations' own rate, 4 kHz at the
 /// default step, is the clean level); right/left gain errors of ±5 / 10 / 20 %; strip
 /// masses ±10 / 20 / 30 %; braking and accelerating by 20 % over the line; and the
-/// realistic train ([`realistic`]) at constant speed and braking.
+/// realistic train ([`realistic`]) at constant speed, braking and accelerating by 20 %,
+/// at ±10 % in a sine of 220 m, and braking or accelerating by a change each run draws in
+/// ±20 % (`realistic_mixed`).
 pub fn levels() -> Vec<Level> {
     let level = |family: &str, name: &str, value: f64, c: RecordingConditions| Level {
         family: family.into(),
@@ -111,6 +113,25 @@ pub fn levels() -> Vec<Level> {
     let mut braking = realistic();
     braking.speed_variation = SpeedVariation::Ramp { change: -0.2 };
     out.push(level("realistic", "realistic_braking", 2.0, braking));
+    let mut accelerating = realistic();
+    accelerating.speed_variation = SpeedVariation::Ramp { change: 0.2 };
+    out.push(level(
+        "realistic",
+        "realistic_accelerating",
+        3.0,
+        accelerating,
+    ));
+    let mut sine = realistic();
+    sine.speed_variation = SpeedVariation::Sine {
+        amplitude: 0.1,
+        wavelength_m: 220.0,
+    };
+    out.push(level("realistic", "realistic_sine", 4.0, sine));
+    // One model for a train whatever it does: each run brakes or accelerates by its own
+    // draw, up to 20 % over the line.
+    let mut mixed = realistic();
+    mixed.speed_variation = SpeedVariation::DrawnRamp { change_max: 0.2 };
+    out.push(level("realistic", "realistic_mixed", 5.0, mixed));
     out
 }
 
@@ -149,7 +170,7 @@ pub fn axis(family: &str) -> &'static str {
         "gain" => "largest right/left gain error",
         "mass" => "strip mass scatter s (1 ± s)",
         "speed" => "relative speed change over the line",
-        _ => "0 clean, 1 realistic, 2 realistic and braking",
+        _ => "0 clean, 1 realistic, 2 braking, 3 accelerating, 4 sine, 5 ramp drawn per run",
     }
 }
 

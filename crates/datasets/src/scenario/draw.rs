@@ -87,6 +87,7 @@ const STAGGER_STREAM: u64 = 17;
 const DISTURB_STREAM: u64 = 18;
 const MASS_STREAM: u64 = 19;
 const ASYMMETRY_STREAM: u64 = 20;
+const SPEED_VARIATION_STREAM: u64 = 21;
 // The sensors draw from streams 32 on (`process::SENSOR_STREAM`).
 
 impl Scenario {
@@ -153,7 +154,10 @@ impl Scenario {
                 index,
                 seed,
                 speed_kmh: speed,
-                speed_profile: self.speed_variation.profile(speed, counts.length),
+                speed_profile: self
+                    .speed_variation
+                    .for_run(stream(seed, SPEED_VARIATION_STREAM).gen())
+                    .profile(speed, counts.length),
                 st_amp,
                 st_ct,
                 disturbed,

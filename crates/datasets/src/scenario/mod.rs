@@ -62,6 +62,13 @@ pub enum SpeedVariation {
         /// Relative change over the line, in (−2, 2); 0.2 is ±10 % about `V`.
         change: f64,
     },
+    /// A [`Self::Ramp`] whose change each run draws for itself, uniform in
+    /// `[−change_max, change_max]` (its own seeded stream): braking, nearly constant and
+    /// accelerating runs in one dataset, for models that serve a train whatever it does.
+    DrawnRamp {
+        /// Largest relative change over the line, in [0, 2).
+        change_max: f64,
+    },
     /// `V·(1 + amplitude·sin(2π·x/wavelength))`, as a profile linear between 16 knots a
     /// wavelength.
     Sine {
@@ -88,6 +95,12 @@ impl SpeedVariation {
                 change.abs() < 2.0,
                 "finite and in (−2, 2)",
             ),
+            Self::DrawnRamp { change_max } => check(
+                "speed_variation.change_max",
+                change_max,
+                (0.0..2.0).contains(&change_max),
+                "finite and in [0, 2)",
+            ),
             Self::Sine {
                 amplitude,
                 wavelength_m,
@@ -108,11 +121,28 @@ impl SpeedVariation {
         }
     }
 
+    /// This variation as one run has it, `u` a uniform draw in [0, 1) of the run's own:
+    /// a [`Self::DrawnRamp`] becomes the [`Self::Ramp`] of change
+    /// `change_max·(2u − 1)`, the other shapes stay as they are.
+    pub fn for_run(&self, u: f64) -> Self {
+        match *self {
+            Self::DrawnRamp { change_max } => Self::Ramp {
+                change: change_max * (2.0 * u - 1.0),
+            },
+            other => other,
+        }
+    }
+
     /// The speed profile of a run at speed `v_kmh` on a line `length` (m) long, `None`
-    /// for a constant speed.
+    /// for a constant speed. A [`Self::DrawnRamp`] is drawn per run ([`Self::for_run`]);
+    /// here it gives its slowest run, braking by `change_max`, which bounds its runs' work.
     pub fn profile(&self, v_kmh: f64, length: f64) -> Option<SpeedProfile> {
         match *self {
             Self::None => None,
+            Self::DrawnRamp { change_max } => Self::Ramp {
+                change: -change_max,
+            }
+            .profile(v_kmh, length),
             Self::Ramp { change } => Some(SpeedProfile::over_position(vec![
                 [0.0, v_kmh * (1.0 - change / 2.0)],
                 [length, v_kmh * (1.0 + change / 2.0)],
@@ -396,6 +426,16 @@ mod tests {
                 "speed_variation.change",
             ),
             (
+                SpeedVariation::DrawnRamp { change_max: -0.1 },
+                "speed_variation.change_max",
+            ),
+            (
+                SpeedVariation::DrawnRamp {
+                    change_max: f64::NAN,
+                },
+                "speed_variation.change_max",
+            ),
+            (
                 SpeedVariation::Sine {
                     amplitude: 1.0,
                     wavelength_m: 100.0,
@@ -415,6 +455,45 @@ mod tests {
                 other => panic!("{bad:?}: {other:?}"),
             }
         }
+    }
+
+    #[test]
+    fn a_drawn_ramp_gives_each_run_its_own_change() {
+        let counts = StudySetup::default().counts().unwrap();
+        let plain = Scenario::preset("sc1").unwrap();
+        let drawn = Scenario {
+            speed_variation: SpeedVariation::DrawnRamp { change_max: 0.2 },
+            ..plain.clone()
+        };
+        let changes: Vec<f64> = (0..200)
+            .map(|i| {
+                let (a, b) = (
+                    plain.draw(11, 300.0, i, counts).unwrap(),
+                    drawn.draw(11, 300.0, i, counts).unwrap(),
+                );
+                // The other draws are those of constant speed.
+                assert_eq!(a.installation, b.installation);
+                assert_eq!(a.conditions.speed_kmh, b.conditions.speed_kmh);
+                assert_eq!(a.conditions.st_amp, b.conditions.st_amp);
+                let p = b.conditions.speed_profile.unwrap().points;
+                let v = b.conditions.speed_kmh;
+                // A ramp from V·(1 − c/2) to V·(1 + c/2): c from its ends.
+                let c = (p[1][1] - p[0][1]) / v;
+                assert!(((p[0][1] + p[1][1]) / 2.0 - v).abs() < 1e-9 * v);
+                c
+            })
+            .collect();
+        assert!(changes.iter().all(|c| c.abs() <= 0.2 + 1e-12));
+        // Uniform on [−0.2, 0.2]: both signs, the mean near 0, the spread 0.4/√12.
+        let mean = changes.iter().sum::<f64>() / 200.0;
+        let sd = (changes.iter().map(|c| (c - mean).powi(2)).sum::<f64>() / 199.0).sqrt();
+        assert!(mean.abs() < 0.02, "{mean}");
+        assert!((sd - 0.4 / 12f64.sqrt()).abs() < 0.015, "{sd}");
+        // The same seed, the same run.
+        assert_eq!(
+            drawn.draw(11, 300.0, 5, counts).unwrap().conditions,
+            drawn.draw(11, 300.0, 5, counts).unwrap().conditions
+        );
     }
 
     #[test]

@@ -293,4 +293,29 @@ mod tests {
         assert!(e.contains("strip_mass_scatter"), "{e}");
         assert!(toml::from_str::<Profile>("[conditions]\nwear = 1\n").is_err());
     }
+
+    #[test]
+    fn the_documented_profiles_parse_and_validate() {
+        // docs/robustness.md and docs/reproduce.md run these files as they stand.
+        let files = [
+            include_str!("../../../../docs/examples/quick_offset.toml"),
+            include_str!("../../../../docs/examples/quick_realistic.toml"),
+            include_str!("../../../../docs/examples/quick_realistic_braking.toml"),
+            include_str!("../../../../docs/examples/robustness_300.toml"),
+            include_str!("../../../../docs/examples/robustness_300_mass.toml"),
+            include_str!("../../../../docs/examples/robustness_100_mass.toml"),
+            include_str!("../../../../docs/examples/robustness_quick_mass.toml"),
+        ];
+        for text in files {
+            let p: Profile = toml::from_str(text).unwrap();
+            p.validate().unwrap();
+        }
+        let quick: Profile = toml::from_str(files[6]).unwrap();
+        assert_eq!(quick.runs, Profile::quick().runs);
+        assert_eq!(quick.folds, Profile::quick().folds);
+        assert_eq!(
+            quick.setup.table3_mass_exponents.as_ref().map(Vec::len),
+            Some(3)
+        );
+    }
 }
