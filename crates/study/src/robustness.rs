@@ -170,7 +170,8 @@ pub fn axis(family: &str) -> &'static str {
         "gain" => "largest right/left gain error",
         "mass" => "strip mass scatter s (1 ± s)",
         "speed" => "relative speed change over the line",
-        _ => "0 clean, 1 realistic, 2 braking, 3 accelerating, 4 sine, 5 ramp drawn per run",
+        // Short enough for the panel's width.
+        _ => "0 clean, 1 const., 2 brake, 3 accel., 4 sine, 5 drawn",
     }
 }
 
