@@ -135,7 +135,8 @@ impl SpeedVariation {
 
     /// The speed profile of a run at speed `v_kmh` on a line `length` (m) long, `None`
     /// for a constant speed. A [`Self::DrawnRamp`] is drawn per run ([`Self::for_run`]);
-    /// here it gives its slowest run, braking by `change_max`, which bounds its runs' work.
+    /// here it gives its steepest braking ramp, whose slowest speed and steps bound those
+    /// of every run it draws.
     pub fn profile(&self, v_kmh: f64, length: f64) -> Option<SpeedProfile> {
         match *self {
             Self::None => None,
