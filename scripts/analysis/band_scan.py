@@ -58,28 +58,38 @@ def windows(x_m, values, length=5.0, hop=1.25):
     return starts + length / 2, (c[:, hi] - c[:, lo]) / (hi - lo)
 
 
-def scan(folder, fmin, fmax):
-    sc = scales(fmin, fmax)
-    readings = {"band": {}, "per-scale": {}}
+def kept_runs(folder):
+    """Each run of a dataset with kept signals: its record, a column getter and the step."""
     for path in sorted(glob.glob(folder + "/signals/*.csv")):
         index = int(path.split("/")[-1][:7])
         record = json.load(open(f"{folder}/runs/{index:07d}.json"))
         with open(path) as f:
             names = f.readline().strip().split(",")
         d = np.loadtxt(path, delimiter=",", skiprows=1)
-        t, x_m = d[:, names.index("t_s")], d[:, names.index("x_m")]
-        dt = t[1] - t[0]
-        centre, right = windows(x_m, power(d[:, names.index("acc_leading_right")], dt, sc))
-        _, left = windows(x_m, power(d[:, names.index("acc_leading_left")], dt, sc))
+        t = d[:, names.index("t_s")]
+        yield record, lambda name, d=d, names=names: d[:, names.index(name)], t[1] - t[0]
+
+
+def arm_windows(record, centre):
+    """Each arm's nearest window, leaving out the arms within the transform's edge effects."""
+    for arm in record["arms"]:
+        k = int(np.argmin(np.abs(centre - arm["x_m"])))
+        if 8 <= k <= len(centre) - 8:
+            yield round(arm["x_m"]), k
+
+
+def scan(folder, fmin, fmax):
+    sc = scales(fmin, fmax)
+    readings = {"band": {}, "per-scale": {}}
+    for record, column, dt in kept_runs(folder):
+        x_m = column("x_m")
+        centre, right = windows(x_m, power(column("acc_leading_right"), dt, sc))
+        _, left = windows(x_m, power(column("acc_leading_left"), dt, sc))
         band = np.log10(right.sum(0) / left.sum(0))
         per_scale = np.mean(np.log10(right / left), axis=0)
-        for arm in record["arms"]:
-            k = int(np.argmin(np.abs(centre - arm["x_m"])))
-            # Arms within the transform's edge effects are left out.
-            if k < 8 or k > len(centre) - 8:
-                continue
-            readings["band"].setdefault(round(arm["x_m"]), []).append(band[k])
-            readings["per-scale"].setdefault(round(arm["x_m"]), []).append(per_scale[k])
+        for arm, k in arm_windows(record, centre):
+            readings["band"].setdefault(arm, []).append(band[k])
+            readings["per-scale"].setdefault(arm, []).append(per_scale[k])
     out = []
     for kind, by_arm in readings.items():
         most = max(len(v) for v in by_arm.values())
@@ -93,24 +103,16 @@ def scan(folder, fmin, fmax):
 def forces(folder, fmin=10.0, fmax=35.3):
     sc = scales(fmin, fmax)
     by_arm = {}
-    for path in sorted(glob.glob(folder + "/signals/*.csv")):
-        index = int(path.split("/")[-1][:7])
-        record = json.load(open(f"{folder}/runs/{index:07d}.json"))
-        with open(path) as f:
-            names = f.readline().strip().split(",")
-        d = np.loadtxt(path, delimiter=",", skiprows=1)
-        x_m, dt = d[:, names.index("x_m")], d[:, 0][1] - d[:, 0][0]
-        powers = [windows(x_m, power(d[:, names.index(c)], dt, sc)) for c in
+    for record, column, dt in kept_runs(folder):
+        x_m = column("x_m")
+        powers = [windows(x_m, power(column(c), dt, sc)) for c in
                   ("force_leading_n", "force_trailing_n", "acc_leading_right", "acc_leading_left")]
         centre = powers[0][0]
         lead, trail, right, left = (p[1] for p in powers)
-        for arm in record["arms"]:
-            k = int(np.argmin(np.abs(centre - arm["x_m"])))
-            if k < 8 or k > len(centre) - 8:
-                continue
+        for arm, k in arm_windows(record, centre):
             rt = np.log10(right[:, k].sum() / left[:, k].sum())
             weights = lead[:, k] / lead[:, k].sum()
-            by_arm.setdefault(round(arm["x_m"]), []).append((
+            by_arm.setdefault(arm, []).append((
                 rt, np.log10(lead[:, k].sum()), np.log10(trail[:, k].sum() / lead[:, k].sum()),
                 np.sum(weights * np.log(1 / sc))))
     dev = np.concatenate([np.array(v) - np.mean(v, axis=0) for v in by_arm.values() if len(v) >= 5])

@@ -70,8 +70,9 @@ fn add_corrections<const B: usize>(
         let (a, b) = (w[0], w[1]);
         let mut lanes = [0; B];
         let mut count = 0;
+        // (An empty correction cannot hold the nonempty `a..b`.)
         for (l, (lo, c)) in corrections.iter().enumerate() {
-            if !c.is_empty() && *lo <= a && b <= lo + c.len() {
+            if *lo <= a && b <= lo + c.len() {
                 lanes[count] = l;
                 count += 1;
             }
